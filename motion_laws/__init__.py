@@ -1,0 +1,56 @@
+"""motion_laws: which motion law, with which limits, gives the shortest move that
+leaves no vibration on a flexible axis.
+
+An implementation of R. Béarée and P.-J. Barre, *Adaptation de la loi de
+mouvement aux systèmes de positionnement à dynamique élevée*, Mécanique &
+Industries 8 (2007) 407-417, and beyond.
+"""
+
+from ._validation import ParameterError
+from .law import DERIVATIVE_NAMES, Law, Peaks, Segment
+from .laws import (
+    LAWS,
+    LawSpec,
+    bang_bang_acceleration,
+    get_law,
+    jerk_limited,
+    law_from_plan,
+    minimum_jerk,
+    minimum_snap,
+    move_time_increase,
+    sine_acceleration,
+    sine_squared_acceleration,
+    snap_limited,
+)
+from .planning import (
+    CascadePlan,
+    plan_bang_bang_acceleration,
+    plan_jerk_limited,
+    plan_snap_limited,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "DERIVATIVE_NAMES",
+    "LAWS",
+    "CascadePlan",
+    "Law",
+    "LawSpec",
+    "ParameterError",
+    "Peaks",
+    "Segment",
+    "bang_bang_acceleration",
+    "get_law",
+    "jerk_limited",
+    "law_from_plan",
+    "minimum_jerk",
+    "minimum_snap",
+    "move_time_increase",
+    "plan_bang_bang_acceleration",
+    "plan_jerk_limited",
+    "plan_snap_limited",
+    "sine_acceleration",
+    "sine_squared_acceleration",
+    "snap_limited",
+]

@@ -1,0 +1,146 @@
+"""Snap-limited (bang-bang of snap) rest-to-rest moves as a 4-box cascade.
+
+The move is a step of height ``D`` passed through four moving averages of widths
+``w_1 = D/v``, ``w_2 = v/a``, ``w_3 = a/j``, ``w_4 = j/s`` (``v, a, j, s`` the
+peaks reached), ordered so that every level reaches its plateau:
+``w_3 >= w_4``, ``w_2 >= w_3 + w_4``, ``w_1 >= w_2 + w_3 + w_4``.
+:func:`plan_snap_limited` returns the widths of the shortest such cascade that
+respects the four limits.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._validation import check_finite, check_optional_limit, check_positive
+from .planning import CascadePlan, _broadcast
+
+__all__ = ["plan_snap_limited"]
+
+
+def _accel_at_velocity(v: np.ndarray, j: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Acceleration ``a`` with ``v/a = h(a)``: the velocity ``v`` is reached with no ``a`` plateau.
+
+    ``h(a)`` is the time to reach ``a``: ``a/j + j/s`` when ``a >= j^2/s``, else
+    ``2 sqrt(a/s)``. The first branch is the positive root of
+    ``a^2 + a j^2/s - v j = 0`` written without cancellation; the second is
+    ``a = (v^2 s / 4)^{1/3}``. The branches meet at ``v = 2 j^3/s^2``.
+    """
+    tau = j / s
+    jerk_reached = v >= 2.0 * j * tau * tau
+    quad = 2.0 * v * j / (j * tau + np.sqrt((j * tau) ** 2 + 4.0 * v * j))
+    return np.where(jerk_reached, quad, np.cbrt(v * v * s / 4.0))
+
+
+def _unlimited_velocity(
+    dist: np.ndarray, a_lim: np.ndarray, j_lim: np.ndarray, s: np.ndarray
+) -> np.ndarray:
+    """Peak velocity of the move with no velocity limit (``w_1 = w_2 + w_3 + w_4``)."""
+    tau = j_lim / s
+    jerk_at_a = a_lim * s >= j_lim * j_lim
+    with np.errstate(invalid="ignore"):
+        h_a = np.where(jerk_at_a, a_lim / j_lim + tau, 2.0 * np.sqrt(a_lim / s))
+    # (i) a_max reached: v^2/a + v h(a) = D, positive root without cancellation.
+    v_acc = 2.0 * dist / (h_a + np.sqrt(h_a * h_a + 4.0 * dist / a_lim))
+    # (ii) j_max reached, a_max not: u = w_3 + w_4 solves u^2 (u - tau) = D / (2 j);
+    # Cardano with only positive terms: u = tau/3 + c + tau^2 / (9 c).
+    q = dist / (2.0 * j_lim)
+    t3 = tau**3 / 27.0
+    c = np.cbrt(t3 + 0.5 * q + np.sqrt(q * (t3 + 0.25 * q)))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u = tau / 3.0 + c + tau * tau / (9.0 * c)
+    v_jerk = j_lim * (u - tau) * u
+    # (iii) neither reached: widths (4w, 2w, w, w) with D = 8 s w^4.
+    w = np.sqrt(np.sqrt(dist / (8.0 * s)))
+    v_snap = 2.0 * s * w**3
+    d_a = 2.0 * a_lim * h_a * h_a
+    d_j = 8.0 * s * tau**4
+    return np.where(dist >= d_a, v_acc, np.where(dist >= d_j, v_jerk, v_snap))
+
+
+def plan_snap_limited(
+    distance: np.ndarray | float,
+    *,
+    a_max: np.ndarray | float,
+    j_max: np.ndarray | float,
+    s_max: np.ndarray | float,
+    v_max: np.ndarray | float | None = None,
+) -> CascadePlan:
+    """Shortest snap-limited cascade moves (bang-bang of snap).
+
+    Parameters
+    ----------
+    distance : array_like
+        Signed distances (m).
+    a_max : array_like
+        Acceleration limits (m/s^2), > 0.
+    j_max : array_like
+        Jerk limits (m/s^3), > 0.
+    s_max : array_like
+        Snap limits (m/s^4), > 0.
+    v_max : array_like or None
+        Velocity limits (m/s), > 0; ``None`` for no limit.
+
+    Returns
+    -------
+    CascadePlan
+        Widths ``(D/v, v/a, a/j, j/s_max)`` with the peaks ``v, a, j`` reached
+        (all zero for a zero distance).
+
+    Notes
+    -----
+    Minimising ``T = D/v + v/a + a/j + j/s`` under the limits and the plateau
+    orderings ``w_3 >= w_4``, ``w_2 >= w_3 + w_4``, ``w_1 >= w_2 + w_3 + w_4``
+    separates level by level: the snap limit is always reached, and each other
+    level either reaches its limit or stops on its ordering (the unconstrained
+    minimum of each level lies beyond its ordering boundary):
+
+    * ``j = min(j_max, sqrt(a s))``, so that ``h(a) = w_3 + w_4`` is
+      ``a/j_max + j_max/s`` or ``2 sqrt(a/s)``;
+    * ``a = min(a_max, a*(v))`` with ``v = a* h(a*)``, i.e.
+      ``a* = 2 v j/(j^2/s + sqrt(j^4/s^2 + 4 v j))`` if ``v >= 2 j^3/s^2``,
+      else ``a* = (v^2 s/4)^{1/3}``;
+    * ``v = min(v_max, v*)`` with ``D = 2 v* h(a)`` ... solved per case:
+      ``a_max`` reached (``D >= 2 a_max h(a_max)^2``):
+      ``v* = 2D/(h + sqrt(h^2 + 4D/a_max))``;
+      only ``j_max`` reached (``D >= 8 j^4/s^3``): ``u = w_3 + w_4`` solves
+      ``u^2 (u - j/s) = D/(2j)``, ``u = t/3 + c + t^2/(9c)`` with ``t = j/s`` and
+      ``c^3 = t^3/27 + q/2 + sqrt(q t^3/27 + q^2/4)``, ``q = D/(2j)``,
+      ``v* = j (u - t) u``; neither reached: widths ``(4w, 2w, w, w)`` with
+      ``w = (D/(8 s))^{1/4}``, ``T_f = 8w``.
+
+    Tied widths are set equal explicitly, so the orderings hold exactly.
+
+    Within this family the result is the optimum. It is the time-optimal
+    snap-bounded move when ``v_max`` is reached. When ``v_max`` is not
+    reached, the cascade brings the jerk back to zero where the acceleration
+    changes sign, and a faster snap-bounded profile exists (3 snap switches
+    instead of 5 when only the snap limit matters:
+    ``T_f = 8 (D/(8 s))^{1/4}`` against about ``4.48 (D/s)^{1/4}``).
+    """
+    distance = check_finite("distance", distance)
+    a_max = check_positive("a_max", a_max)
+    j_max = check_positive("j_max", j_max)
+    s_max = check_positive("s_max", s_max)
+    v_max = check_optional_limit("v_max", v_max)
+    d, a_lim, j_lim, s, v_lim = _broadcast(
+        distance=distance, a_max=a_max, j_max=j_max, s_max=s_max, v_max=v_max
+    )
+    dist = np.abs(d)
+    v_star = _unlimited_velocity(dist, a_lim, j_lim, s)
+    v_tied = v_star < v_lim
+    v = np.where(v_tied, v_star, v_lim)
+    a_star = _accel_at_velocity(v, j_lim, s)
+    a_tied = a_star < a_lim
+    a = np.where(a_tied, a_star, a_lim)
+    j_tied = a * s < j_lim * j_lim
+    moving = dist > 0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        w_tri = np.sqrt(a / s)
+        w4 = np.where(j_tied, w_tri, j_lim / s)
+        w3 = np.where(j_tied, w_tri, a / j_lim)
+        w2 = np.where(a_tied, w3 + w4, v / a)
+        w1 = np.where(v_tied, w2 + w3 + w4, dist / v)
+    widths = np.stack([w1, w2, w3, w4], axis=-1)
+    widths = np.where(moving[..., None], widths, 0.0)
+    return CascadePlan(distance=d, widths=widths)

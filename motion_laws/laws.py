@@ -1,0 +1,486 @@
+"""The seven motion laws of the paper, their registry and Table 1.
+
+Every generator is a plain function of the signed distance (m) with keyword-only
+limits in SI units (``v_max`` m/s, ``a_max`` m/s^2, ``j_max`` m/s^3, ``s_max``
+m/s^4) and returns a :class:`~motion_laws.law.Law`. All laws are rest to rest.
+``v_max=None`` means no velocity limit. A negative distance moves backwards; a
+zero distance gives a law of zero duration.
+
+* The bang-bang families (acceleration, jerk, snap) are time-optimal for every
+  distance: they are a step of height ``D`` through a cascade of moving averages
+  whose widths come from :mod:`motion_laws.planning`.
+* The smooth laws (sine and sine^2 acceleration, minimum jerk, minimum snap) have
+  a fixed normalised shape ``x = D p(t / T)``; ``T`` is the shortest duration that
+  respects ``a_max``. If the peak velocity would exceed ``v_max``, the shape is
+  split at its mid-point around a cruise phase at ``v_max`` (the paper notes that
+  every law can be split so); the two halves then keep the shape of a shorter
+  move whose peaks are exactly ``v_max`` and ``a_max``.
+
+To build a law for a prescribed duration keeping its shape, use
+:meth:`Law.scaled <motion_laws.law.Law.scaled>` (the vibration graphs do).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+import pandas as pd
+from numpy.polynomial import Polynomial
+
+from ._validation import check_choice, check_finite, check_optional_limit, check_positive
+from .law import Law, Segment
+from .planning import CascadePlan, plan_bang_bang_acceleration, plan_jerk_limited, plan_snap_limited
+
+__all__ = [
+    "LAWS",
+    "LawSpec",
+    "bang_bang_acceleration",
+    "get_law",
+    "jerk_limited",
+    "law_from_plan",
+    "minimum_jerk",
+    "minimum_snap",
+    "move_time_increase",
+    "sine_acceleration",
+    "sine_squared_acceleration",
+    "snap_limited",
+]
+
+
+# --------------------------------------------------------------------------- bang-bang
+def law_from_plan(name: str, plan: CascadePlan, limits: Mapping[str, float]) -> Law:
+    """The law of one planned move: a step of height ``D`` through the box cascade.
+
+    Parameters
+    ----------
+    name : str
+        Law name.
+    plan : CascadePlan
+        A plan of a single move (scalar distance).
+    limits : mapping
+        Limits recorded on the law.
+
+    Notes
+    -----
+    With widths ``w_1..w_n`` the derivative of order ``n`` is
+    ``D / (w_1...w_n) * sum_S (-1)^|S| box_{w_n}(t - sum(S))`` over the subsets
+    ``S`` of ``{w_1..w_{n-1}}`` (NOTES.md, eqs. 19-21): piecewise constant, with
+    breakpoints at all subset sums of the widths. The value on each segment is
+    the running count of the boxes started minus those ended (an exact integer
+    times the height), and each segment's length is the signed sum of the
+    widths in which its two end subsets differ, so neither cancels, however
+    many decades separate the widths.
+    """
+    if plan.distance.ndim != 0:
+        raise ValueError("law_from_plan takes the plan of a single move")
+    distance = float(plan.distance)
+    widths = [float(w) for w in plan.widths]
+    if distance == 0.0:
+        return Law.from_segments(name, [], top=plan.order, distance=0.0, limits=limits)
+    n = len(widths)
+    top_bit = 1 << (n - 1)
+
+    def subset_sum(mask: int) -> float:
+        return math.fsum(w for k, w in enumerate(widths) if mask >> k & 1)
+
+    # Every breakpoint is the sum of a subset (bit mask) of the widths: a mask without
+    # the last width starts a box of sign (-1)^|S|, the same mask with it ends that box.
+    subsets = sorted(range(1 << n), key=subset_sum)
+    height = distance / math.prod(widths)
+    segments = []
+    count = 0  # the derivative of order n in units of height: a small exact integer
+    for a, b in zip(subsets[:-1], subsets[1:]):
+        sign = -1 if (a & ~top_bit).bit_count() % 2 else 1
+        count += -sign if a & top_bit else sign
+        # b - a as a signed sum of the widths that differ: no cancellation of large sums
+        length = math.fsum(
+            w if b >> k & 1 else -w for k, w in enumerate(widths) if (a ^ b) >> k & 1
+        )
+        if length > 0.0:
+            segments.append(Segment(length, (height * count,)))
+    return Law.from_segments(name, segments, top=plan.order, distance=distance, limits=limits)
+
+
+def _limits(**limits: float | None) -> dict[str, float]:
+    return {k: (math.inf if v is None else float(v)) for k, v in limits.items()}
+
+
+def bang_bang_acceleration(distance: float, *, a_max: float, v_max: float | None = None) -> Law:
+    """Time-optimal bang-bang acceleration law (trapezoidal velocity), the reference.
+
+    Parameters
+    ----------
+    distance : float
+        Signed distance (m).
+    a_max : float
+        Acceleration limit (m/s^2), > 0.
+    v_max : float, optional
+        Velocity limit (m/s), > 0; ``None`` for none.
+
+    Returns
+    -------
+    Law
+
+    Notes
+    -----
+    ``+A_m`` for ``v/A_m``, cruise at ``v = min(V_m, sqrt(A_m |D|))``, then
+    ``-A_m`` (paper eqs. 7-9). ``T_f = |D|/v + v/A_m``.
+    """
+    plan = plan_bang_bang_acceleration(distance, a_max=a_max, v_max=v_max)
+    return law_from_plan("bang_bang_acceleration", plan, _limits(a_max=a_max, v_max=v_max))
+
+
+def jerk_limited(
+    distance: float, *, a_max: float, j_max: float, v_max: float | None = None
+) -> Law:
+    """Time-optimal jerk-limited law (double S, bang-bang of jerk).
+
+    Parameters
+    ----------
+    distance : float
+        Signed distance (m).
+    a_max : float
+        Acceleration limit (m/s^2), > 0.
+    j_max : float
+        Jerk limit (m/s^3), > 0.
+    v_max : float, optional
+        Velocity limit (m/s), > 0; ``None`` for none.
+
+    Returns
+    -------
+    Law
+
+    Notes
+    -----
+    A step through boxes of widths ``D/v, v/a, a/J_m`` (paper §3.1, NOTES.md);
+    see :func:`motion_laws.planning.plan_jerk_limited` for the degenerate cases.
+    """
+    plan = plan_jerk_limited(distance, a_max=a_max, j_max=j_max, v_max=v_max)
+    return law_from_plan("jerk_limited", plan, _limits(a_max=a_max, j_max=j_max, v_max=v_max))
+
+
+def snap_limited(
+    distance: float, *, a_max: float, j_max: float, s_max: float, v_max: float | None = None
+) -> Law:
+    """Snap-limited law (bang-bang of snap), jerk continuous and zero at both ends.
+
+    Parameters
+    ----------
+    distance : float
+        Signed distance (m).
+    a_max : float
+        Acceleration limit (m/s^2), > 0.
+    j_max : float
+        Jerk limit (m/s^3), > 0.
+    s_max : float
+        Snap limit (m/s^4), > 0.
+    v_max : float, optional
+        Velocity limit (m/s), > 0; ``None`` for none.
+
+    Returns
+    -------
+    Law
+
+    Notes
+    -----
+    A step through boxes of widths ``D/v, v/a, a/j, j/S_m``; see
+    :func:`motion_laws.planning.plan_snap_limited` for the choice of widths.
+    """
+    plan = plan_snap_limited(distance, a_max=a_max, j_max=j_max, s_max=s_max, v_max=v_max)
+    limits = _limits(a_max=a_max, j_max=j_max, s_max=s_max, v_max=v_max)
+    return law_from_plan("snap_limited", plan, limits)
+
+
+# --------------------------------------------------------------------------- smooth laws
+@dataclass(frozen=True)
+class _Piece:
+    """Normalised acceleration ``poly(s) + hc cos(W s) + hs sin(W s)`` on ``[start, end)``.
+
+    ``s = t / T`` and the position runs from 0 to 1 over ``s`` in [0, 1]; ``poly``
+    has ascending powers of the absolute ``s``.
+    """
+
+    start: float
+    end: float
+    poly: tuple[float, ...]
+    harmonic: tuple[float, float, float] | None = None
+
+    def segment(self, lo: float, hi: float, scale: float, period: float) -> Segment:
+        """The piece on ``[lo, hi)`` in physical local time ``u = (s - lo) T``.
+
+        ``scale = D/T^2`` converts the normalised acceleration, ``period = T``.
+        """
+        shifted = Polynomial(self.poly)(Polynomial([lo, 1.0 / period])).coef
+        poly = tuple(scale * c for c in shifted)
+        harmonic = None
+        if self.harmonic is not None:
+            w, hc, hs = self.harmonic
+            phi = w * lo
+            c, s = math.cos(phi), math.sin(phi)
+            harmonic = (w / period, scale * (hc * c + hs * s), scale * (hs * c - hc * s))
+        return Segment((hi - lo) * period, poly, harmonic)
+
+
+@dataclass(frozen=True)
+class _Shape:
+    """A smooth law's normalised acceleration and its normalised peaks.
+
+    ``v_peak = max|v| T / D`` (reached at mid-move) and ``a_peak = max|a| T^2 / D``.
+    """
+
+    pieces: tuple[_Piece, ...]
+    v_peak: float
+    a_peak: float
+
+
+def _min_snap_a_peak() -> float:
+    # p''(s) = 420 s^2 - 1680 s^3 + 2100 s^4 - 840 s^5 peaks where p''' = 0, s = (5 - sqrt5)/10
+    s = (5.0 - math.sqrt(5.0)) / 10.0
+    return 420 * s**2 - 1680 * s**3 + 2100 * s**4 - 840 * s**5
+
+
+_SHAPES = {
+    # eq. 10: a = A sin(2 pi t/T); D = A T^2/(2 pi)
+    "sine_acceleration": _Shape(
+        (_Piece(0.0, 1.0, (0.0,), (2 * math.pi, 0.0, 2 * math.pi)),), 2.0, 2 * math.pi
+    ),
+    # eq. 11: a = +-A sin^2(2 pi t/T) = +-(A/2)(1 - cos(4 pi t/T)); D = A T^2/8
+    "sine_squared_acceleration": _Shape(
+        (
+            _Piece(0.0, 0.5, (4.0,), (4 * math.pi, -4.0, 0.0)),
+            _Piece(0.5, 1.0, (-4.0,), (4 * math.pi, 4.0, 0.0)),
+        ),
+        2.0,
+        8.0,
+    ),
+    # eq. 13: p = 10 s^3 - 15 s^4 + 6 s^5
+    "minimum_jerk": _Shape(
+        (_Piece(0.0, 1.0, (0.0, 60.0, -180.0, 120.0)),), 15.0 / 8.0, 10.0 / math.sqrt(3.0)
+    ),
+    # eq. 14: p = 35 s^4 - 84 s^5 + 70 s^6 - 20 s^7
+    "minimum_snap": _Shape(
+        (_Piece(0.0, 1.0, (0.0, 0.0, 420.0, -1680.0, 2100.0, -840.0)),),
+        35.0 / 16.0,
+        _min_snap_a_peak(),
+    ),
+}
+
+
+def _smooth_law(name: str, distance: float, a_max: float, v_max: float | None) -> Law:
+    distance = check_finite("distance", distance)
+    a_max = check_positive("a_max", a_max)
+    v_lim = check_optional_limit("v_max", v_max)
+    limits = _limits(a_max=a_max, v_max=v_max)
+    if distance == 0.0:
+        return Law.from_segments(name, [], top=2, distance=0.0, limits=limits)
+    shape = _SHAPES[name]
+    dist = abs(distance)
+    sign = math.copysign(1.0, distance)
+    period = math.sqrt(shape.a_peak * dist / a_max)
+    cruise = 0.0
+    if shape.v_peak * dist / period > v_lim:
+        # halves of a shorter move whose peaks are exactly v_max and a_max
+        period = v_lim * shape.a_peak / (shape.v_peak * a_max)
+        shape_distance = v_lim * period / shape.v_peak
+        cruise = (dist - shape_distance) / v_lim
+        dist = shape_distance
+    scale = sign * dist / period**2
+    segments = []
+    for lo_half, hi_half in ((0.0, 0.5), (0.5, 1.0)):
+        for piece in shape.pieces:
+            lo, hi = max(piece.start, lo_half), min(piece.end, hi_half)
+            if hi > lo:
+                segments.append(piece.segment(lo, hi, scale, period))
+        if lo_half == 0.0 and cruise > 0.0:
+            segments.append(Segment(cruise, (0.0,)))
+    return Law.from_segments(name, segments, top=2, distance=distance, limits=limits)
+
+
+def _smooth_generator(name: str, equation: str, formula: str) -> Callable[..., Law]:
+    def generator(distance: float, *, a_max: float, v_max: float | None = None) -> Law:
+        return _smooth_law(name, distance, a_max, v_max)
+
+    shape = _SHAPES[name]
+    generator.__name__ = generator.__qualname__ = name
+    generator.__doc__ = f"""{name.replace("_", " ").capitalize()} law (paper eq. {equation}).
+
+    Parameters
+    ----------
+    distance : float
+        Signed distance (m).
+    a_max : float
+        Acceleration limit (m/s^2), > 0: the law's peak acceleration.
+    v_max : float, optional
+        Velocity limit (m/s), > 0; ``None`` for none. When reached, the law is
+        split at mid-move around a cruise phase at ``v_max``.
+
+    Returns
+    -------
+    Law
+
+    Notes
+    -----
+    {formula}. Normalised peaks: ``max|v| T/D = {shape.v_peak:.10g}``,
+    ``max|a| T^2/D = {shape.a_peak:.10g}``, so without cruise
+    ``T_f = sqrt({shape.a_peak:.10g} |D| / a_max)``.
+    """
+    return generator
+
+
+sine_acceleration = _smooth_generator(
+    "sine_acceleration", "10", "``a(t) = A_m sin(2 pi t / T_f)``"
+)
+sine_squared_acceleration = _smooth_generator(
+    "sine_squared_acceleration",
+    "11",
+    "``a(t) = +A_m sin^2(2 pi t / T_f)`` on the first half, ``-A_m sin^2(...)`` on the second",
+)
+minimum_jerk = _smooth_generator(
+    "minimum_jerk", "13", "``x(t) = D (10 s^3 - 15 s^4 + 6 s^5)``, ``s = t / T_f``"
+)
+minimum_snap = _smooth_generator(
+    "minimum_snap", "14", "``x(t) = D (35 s^4 - 84 s^5 + 70 s^6 - 20 s^7)``, ``s = t / T_f``"
+)
+
+
+# --------------------------------------------------------------------------- registry
+@dataclass(frozen=True)
+class LawSpec:
+    """A row of the law registry.
+
+    Attributes
+    ----------
+    name : str
+        Registry name (snake_case; the CLI spells it with dashes).
+    function : callable
+        The generator ``function(distance, *, **limits)``.
+    limits : tuple of str
+        Required limits the generator takes; ``v_max`` is always optional.
+    family : str
+        ``"bang-bang"``, ``"harmonic"`` or ``"polynomial"``.
+    continuity : int
+        Highest derivative order continuous everywhere, ends included, without a
+        cruise phase.
+    continuity_cruise : int
+        The same with a cruise phase (the halves of a smooth law are joined at
+        zero acceleration but not always at zero jerk).
+    title : str
+        Human-readable name.
+    """
+
+    name: str
+    function: Callable[..., Law]
+    limits: tuple[str, ...]
+    family: str
+    continuity: int
+    continuity_cruise: int
+    title: str
+
+    def build(self, distance: float, **limits: float | None) -> Law:
+        """Build the law from a pool of limits, passing only those it takes.
+
+        ``limits`` may hold more limits than the law uses (a common pool for every
+        law); a required limit that is missing raises ``ValueError``.
+        """
+        missing = [k for k in self.limits if limits.get(k) is None]
+        if missing:
+            raise ValueError(f"law {self.name!r} needs the limits {', '.join(missing)}")
+        kwargs = {k: limits[k] for k in self.limits}
+        return self.function(distance, v_max=limits.get("v_max"), **kwargs)
+
+
+LAWS: dict[str, LawSpec] = {
+    spec.name: spec
+    for spec in (
+        LawSpec("bang_bang_acceleration", bang_bang_acceleration, ("a_max",), "bang-bang", 1, 1,
+                "bang-bang acceleration"),
+        LawSpec("jerk_limited", jerk_limited, ("a_max", "j_max"), "bang-bang", 2, 2,
+                "jerk-limited"),
+        LawSpec("snap_limited", snap_limited, ("a_max", "j_max", "s_max"), "bang-bang", 3, 3,
+                "snap-limited"),
+        LawSpec("sine_acceleration", sine_acceleration, ("a_max",), "harmonic", 2, 2,
+                "sine acceleration"),
+        LawSpec("sine_squared_acceleration", sine_squared_acceleration, ("a_max",), "harmonic",
+                3, 3, "sine² acceleration"),
+        LawSpec("minimum_jerk", minimum_jerk, ("a_max",), "polynomial", 2, 2, "minimum jerk"),
+        LawSpec("minimum_snap", minimum_snap, ("a_max",), "polynomial", 3, 2, "minimum snap"),
+    )
+}
+
+
+def get_law(name: str) -> LawSpec:
+    """The registry row of ``name``; an unknown name lists the valid ones."""
+    return LAWS[check_choice("law", name, LAWS)]
+
+
+# --------------------------------------------------------------------------- Table 1
+def move_time_increase(
+    distance: float = 0.2,
+    *,
+    a_max: float = 20.0,
+    j_max: float | None = None,
+    s_max: float | None = None,
+) -> pd.DataFrame:
+    """Table 1: each law's move time against bang-bang acceleration.
+
+    Every law moves the same distance with the same peak acceleration and no
+    velocity limit.
+
+    Parameters
+    ----------
+    distance : float
+        Distance (m), > 0. The ratios do not depend on it.
+    a_max : float
+        Peak acceleration (m/s^2), > 0.
+    j_max, s_max : float, optional
+        Limits of the jerk- and snap-limited laws. By default each takes the
+        smallest limits at which it still reaches ``a_max`` (triangular
+        acceleration), which gives the upper end of its range, +41.4 %.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per registry law: ``law`` (name), ``duration`` (s),
+        ``reference_duration`` (s, bang-bang acceleration),
+        ``increase`` (fraction: ``duration / reference_duration - 1``),
+        ``note``.
+
+    Notes
+    -----
+    Bang-bang: ``T = 2 sqrt(D/A)``. A smooth law with normalised peak
+    ``a_n = max|a| T^2/D`` lasts ``sqrt(a_n D/A)``: increases
+    ``sqrt(2 pi)/2 - 1`` (sine), ``sqrt(2) - 1`` (sine^2), ``sqrt(10/sqrt3)/2 - 1``
+    (minimum jerk), about 37.1 % (minimum snap). Triangular acceleration (jerk or
+    snap limited at their smallest useful limits) gives ``sqrt(2) - 1``.
+    """
+    distance = check_positive("distance", distance)
+    a_max = check_positive("a_max", a_max)
+    jerk_pool = {"a_max": a_max, "j_max": j_max}
+    snap_pool = {"a_max": a_max, "j_max": j_max, "s_max": s_max}
+    notes = {}
+    if j_max is None:
+        # triangular acceleration: w2 = w3 = A/J, w1 = 2 A/J, so D = 2 A^3 / J^2
+        jerk_pool["j_max"] = math.sqrt(2.0 * a_max**3 / distance)
+        notes["jerk_limited"] = "upper bound: triangular acceleration"
+    if j_max is None or s_max is None:
+        # triangular acceleration and jerk: w3 = w4 = w, w2 = 2w, w1 = 4w, D = 8 A w^2
+        w = math.sqrt(distance / (8.0 * a_max))
+        snap_pool.update(j_max=a_max / w, s_max=a_max / w**2)
+        notes["snap_limited"] = "upper bound: triangular acceleration and jerk"
+    reference = bang_bang_acceleration(distance, a_max=a_max).duration
+    rows = []
+    for spec in LAWS.values():
+        pool = snap_pool if spec.name == "snap_limited" else jerk_pool
+        law = spec.build(distance, **pool)
+        rows.append(
+            {
+                "law": spec.name,
+                "duration": law.duration,
+                "reference_duration": reference,
+                "increase": law.duration / reference - 1.0,
+                "note": notes.get(spec.name, ""),
+            }
+        )
+    return pd.DataFrame(rows)

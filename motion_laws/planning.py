@@ -1,0 +1,161 @@
+"""Vectorised phase-duration solvers of the time-optimal bang-bang laws.
+
+Every time-optimal rest-to-rest bang-bang law of order ``n`` is a step of height
+``D`` passed through a cascade of ``n`` moving averages (box filters of unit
+area) of widths ``w_1 >= w_2 >= ...`` (NOTES.md, "Bang-bang laws as filters"):
+
+* bang-bang acceleration (``n = 2``): ``w_1 = D/v``, ``w_2 = v/a``;
+* jerk-limited, double S (``n = 3``): ``w_3 = a/j`` as well;
+* snap-limited (``n = 4``): ``w_4 = j/s`` as well;
+
+with ``v, a, j, s`` the peaks actually reached. The move lasts
+``T_f = sum(w_k)``. The solvers here take numpy arrays of distances and limits
+(broadcast together) and return a :class:`CascadePlan` holding the widths, so
+thousands of moves are planned in one call.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._validation import check_finite, check_optional_limit, check_positive
+
+__all__ = ["CascadePlan", "plan_bang_bang_acceleration", "plan_jerk_limited"]
+
+
+@dataclass(frozen=True)
+class CascadePlan:
+    """Moving-average widths of time-optimal bang-bang moves.
+
+    Attributes
+    ----------
+    distance : ndarray
+        Signed move distances (m), shape ``batch``.
+    widths : ndarray
+        Box widths (s), shape ``batch + (n,)``; ``widths[..., 0]`` is the
+        position-level width ``D/v_peak``, ``widths[..., k]`` the width of the
+        level of derivative ``k + 1``.
+    """
+
+    distance: np.ndarray
+    widths: np.ndarray
+
+    @property
+    def order(self) -> int:
+        """Order ``n`` of the law: the derivative that is piecewise constant."""
+        return int(self.widths.shape[-1])
+
+    @property
+    def duration(self) -> np.ndarray:
+        """Move time ``T_f = sum(w_k)`` (s)."""
+        return self.widths.sum(axis=-1)
+
+    def peak(self, order: int) -> np.ndarray:
+        """Peak of ``|d^order x / dt^order|`` reached, for ``1 <= order <= n``.
+
+        Notes
+        -----
+        ``peak(k) = |D| / (w_1 ... w_k)``, valid because the widths are ordered
+        so that every level reaches its plateau (``w_k >= w_{k+1} + ... + w_n``).
+        """
+        if not 1 <= order <= self.order:
+            raise ValueError(f"order must be in 1..{self.order}, got {order}")
+        return np.abs(self.distance) / np.prod(self.widths[..., :order], axis=-1)
+
+
+def _broadcast(**arrays: np.ndarray | float) -> list[np.ndarray]:
+    return list(np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in arrays.values())))
+
+
+def plan_bang_bang_acceleration(
+    distance: np.ndarray | float, *, a_max: np.ndarray | float, v_max: np.ndarray | float | None = None
+) -> CascadePlan:
+    """Time-optimal trapezoidal-velocity moves (bang-bang of acceleration).
+
+    Parameters
+    ----------
+    distance : array_like
+        Signed distances (m).
+    a_max : array_like
+        Acceleration limits (m/s^2), > 0.
+    v_max : array_like or None
+        Velocity limits (m/s), > 0; ``None`` for no limit.
+
+    Returns
+    -------
+    CascadePlan
+        Widths ``(D/v, v/a_max)`` with ``v = min(v_max, sqrt(a_max |D|))``.
+
+    Notes
+    -----
+    The velocity limit is reached when ``|D| >= v_max^2 / a_max``; otherwise the
+    velocity profile is a triangle (``w_1 = w_2``). Paper eqs. 7-9.
+    """
+    distance = check_finite("distance", distance)
+    a_max = check_positive("a_max", a_max)
+    v_max = check_optional_limit("v_max", v_max)
+    d, a, v_lim = _broadcast(distance=distance, a_max=a_max, v_max=v_max)
+    dist = np.abs(d)
+    v = np.minimum(v_lim, np.sqrt(a * dist))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        w1 = np.where(dist > 0, dist / v, 0.0)
+        w2 = v / a
+    return CascadePlan(distance=d, widths=np.stack([w1, w2], axis=-1))
+
+
+def plan_jerk_limited(
+    distance: np.ndarray | float,
+    *,
+    a_max: np.ndarray | float,
+    j_max: np.ndarray | float,
+    v_max: np.ndarray | float | None = None,
+) -> CascadePlan:
+    """Time-optimal double-S moves (bang-bang of jerk).
+
+    Parameters
+    ----------
+    distance : array_like
+        Signed distances (m).
+    a_max : array_like
+        Acceleration limits (m/s^2), > 0.
+    j_max : array_like
+        Jerk limits (m/s^3), > 0.
+    v_max : array_like or None
+        Velocity limits (m/s), > 0; ``None`` for no limit.
+
+    Returns
+    -------
+    CascadePlan
+        Widths ``(D/v, v/a, a/j_max)`` with the peaks ``v, a`` reached.
+
+    Notes
+    -----
+    With the acceleration limit reached, the peak velocity is
+    ``v = min(v_max, 2D / (a/j + sqrt((a/j)^2 + 4D/a)))`` (the positive root of
+    ``v^2/a + v a/j = D`` in a form that does not cancel). The acceleration
+    limit is reached only if ``v >= a_max^2/j_max``; otherwise the acceleration
+    is triangular with ``w_2 = w_3 = min((D/2j)^{1/3}, sqrt(v_max/j))``.
+    """
+    distance = check_finite("distance", distance)
+    a_max = check_positive("a_max", a_max)
+    j_max = check_positive("j_max", j_max)
+    v_max = check_optional_limit("v_max", v_max)
+    d, a, j, v_lim = _broadcast(distance=distance, a_max=a_max, j_max=j_max, v_max=v_max)
+    dist = np.abs(d)
+    t_j = a / j
+    v_a = np.minimum(v_lim, 2.0 * dist / (t_j + np.sqrt(t_j * t_j + 4.0 * dist / a)))
+    reaches_a = v_a >= a * t_j
+    w_tri = np.minimum(np.cbrt(dist / (2.0 * j)), np.sqrt(v_lim / j))
+    v = np.where(reaches_a, v_a, j * w_tri * w_tri)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        w1 = np.where(dist > 0, dist / v, 0.0)
+        w2 = np.where(reaches_a, v / a, w_tri)
+    w3 = np.where(reaches_a, t_j, w_tri)
+    return CascadePlan(distance=d, widths=np.stack([w1, w2, w3], axis=-1))
+
+
+from ._snap import plan_snap_limited  # noqa: E402  (the snap solver lives in its own module)
+
+__all__ += ["plan_snap_limited"]
