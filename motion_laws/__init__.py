@@ -7,6 +7,9 @@ Industries 8 (2007) 407-417, and beyond.
 """
 
 from ._validation import ParameterError
+from .axis import FlexibleMode, TwoMassAxis
+from .bench import BENCH, TestBench
+from .indices import bench_laws, performance_indices
 from .law import DERIVATIVE_NAMES, Law, Peaks, Segment
 from .laws import (
     LAWS,
@@ -28,29 +31,49 @@ from .planning import (
     plan_jerk_limited,
     plan_snap_limited,
 )
+from .vibration import (
+    DEFAULT_SAMPLES_PER_PERIOD,
+    Vibration,
+    simulate,
+    vibration,
+    vibration_graph,
+    vibration_graphs,
+)
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "BENCH",
+    "DEFAULT_SAMPLES_PER_PERIOD",
     "DERIVATIVE_NAMES",
     "LAWS",
     "CascadePlan",
+    "FlexibleMode",
     "Law",
     "LawSpec",
     "ParameterError",
     "Peaks",
     "Segment",
+    "TestBench",
+    "TwoMassAxis",
+    "Vibration",
     "bang_bang_acceleration",
+    "bench_laws",
     "get_law",
     "jerk_limited",
     "law_from_plan",
     "minimum_jerk",
     "minimum_snap",
     "move_time_increase",
+    "performance_indices",
     "plan_bang_bang_acceleration",
     "plan_jerk_limited",
     "plan_snap_limited",
+    "simulate",
     "sine_acceleration",
     "sine_squared_acceleration",
     "snap_limited",
+    "vibration",
+    "vibration_graph",
+    "vibration_graphs",
 ]

@@ -1,0 +1,104 @@
+"""Performance indices of the laws (paper eq. 24, Fig. 12)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import pandas as pd
+
+from ._validation import ParameterError, check_in_range, check_positive
+from .bench import BENCH, TestBench
+from .law import Law
+from .laws import LAWS
+from .vibration import vibration_graph
+
+__all__ = ["bench_laws", "performance_indices"]
+
+REFERENCE = "bang_bang_acceleration"
+
+
+def bench_laws(bench: TestBench = BENCH, *, velocity: bool = False) -> dict[str, Law]:
+    """Every registry law for the bench's move and limits.
+
+    ``velocity=False`` (the vibration graphs' convention) leaves ``v_max`` out.
+    """
+    pool = bench.limits(velocity=velocity)
+    return {name: spec.build(bench.distance, **pool) for name, spec in LAWS.items()}
+
+
+def performance_indices(
+    tau: tuple[float, float] = (2.0, 10.0),
+    zeta: float = 0.0,
+    *,
+    laws: Mapping[str, Law] | None = None,
+    n_tau: int = 1000,
+) -> pd.DataFrame:
+    """Vibration indices ``I_vib``, ``I_vibres`` and the move-time increase of each law.
+
+    Parameters
+    ----------
+    tau : (float, float)
+        The window ``[tau_min, tau_max]`` of ``T_f / T_n`` the areas are taken
+        over. The default starts at 2 because below two mode periods the error
+        is mostly the elastic deflection, not vibration (paper §2.3); over a
+        window that starts at 1 the smooth laws score below the reference,
+        since at equal ``T_f`` their peak acceleration is higher.
+    zeta : float
+        Damping ratio of the mode, in [0, 1).
+    laws : mapping of str to Law, optional
+        The laws to rank; must contain ``"bang_bang_acceleration"``, the
+        reference. Default: every registry law for the paper's bench
+        (:func:`bench_laws`).
+    n_tau : int
+        Number of ``tau`` points of the trapezoidal areas, >= 2.
+
+    Returns
+    -------
+    pandas.DataFrame
+        A row per law: ``law``; ``i_vib`` and ``i_vibres`` (dimensionless,
+        1 = no vibration, 0 = as much as the reference); ``move_time_increase``
+        (fraction, ``T_f / T_f,ref - 1`` at equal distance and limits);
+        ``tau_min``, ``tau_max``, ``zeta`` (the window the indices hold for).
+        ``DataFrame.attrs["tau_window"]`` repeats the window.
+
+    Notes
+    -----
+    Eq. 24: ``I_vib = 1 - A(during_motion) / A_ref(during_motion)`` and
+    ``I_vibres = 1 - A(residual) / A_ref(residual)`` where ``A`` is the area
+    under the vibration graph over the window. The reference row is exactly 0.
+    """
+    tau_min, tau_max = (float(check_positive("tau", t)) for t in tau)
+    if not tau_min < tau_max:
+        raise ParameterError(f"tau must be a window (tau_min < tau_max), got {tau!r}")
+    zeta = check_in_range("zeta", zeta, 0.0, 1.0)
+    if isinstance(n_tau, bool) or not isinstance(n_tau, int) or n_tau < 2:
+        raise ParameterError(f"n_tau must be an integer >= 2, got {n_tau!r}")
+    laws = bench_laws() if laws is None else dict(laws)
+    if REFERENCE not in laws:
+        raise ParameterError(f"laws must contain the reference {REFERENCE!r}")
+    grid = np.linspace(tau_min, tau_max, n_tau)
+    areas = {}
+    for name, law in laws.items():
+        g = vibration_graph(law, grid, zeta)
+        areas[name] = (
+            np.trapezoid(g["during_motion"], grid),
+            np.trapezoid(g["residual"], grid),
+        )
+    ref_during, ref_residual = areas[REFERENCE]
+    ref_duration = laws[REFERENCE].duration
+    rows = [
+        {
+            "law": name,
+            "i_vib": 0.0 if name == REFERENCE else 1.0 - during / ref_during,
+            "i_vibres": 0.0 if name == REFERENCE else 1.0 - residual / ref_residual,
+            "move_time_increase": laws[name].duration / ref_duration - 1.0,
+            "tau_min": tau_min,
+            "tau_max": tau_max,
+            "zeta": zeta,
+        }
+        for name, (during, residual) in areas.items()
+    ]
+    table = pd.DataFrame(rows)
+    table.attrs["tau_window"] = (tau_min, tau_max)
+    return table
