@@ -6,6 +6,7 @@ mouvement aux systèmes de positionnement à dynamique élevée*, Mécanique &
 Industries 8 (2007) 407-417, and beyond.
 """
 
+from . import shapers
 from ._validation import ParameterError
 from .axis import FlexibleMode, TwoMassAxis
 from .bench import BENCH, TestBench
@@ -69,6 +70,7 @@ __all__ = [
     "plan_bang_bang_acceleration",
     "plan_jerk_limited",
     "plan_snap_limited",
+    "shapers",
     "simulate",
     "sine_acceleration",
     "sine_squared_acceleration",

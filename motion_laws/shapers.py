@@ -1,0 +1,926 @@
+"""Input shapers: impulse sequences (and moving averages) that cancel a mode.
+
+A bang-bang law of order ``n`` is ``x_ref(s) = (u_max / s^(n+1)) F(s)`` with
+``F(s) = sum_i A_i exp(-s t_i)`` (NOTES.md, "Bang-bang laws as filters",
+eqs. 19-21): its residual vibration vanishes when ``F`` has zeros on the mode
+poles. Input shaping (Singer & Seering; Singhose) solves the same equations
+with impulses. Every time-optimal rest-to-rest law is, in turn, a step passed
+through a cascade of unit-area moving averages, so a :class:`Shaper` here is
+an impulse sequence *convolved with a cascade of boxes*; a pure input shaper
+has no box, the moving average inside every jerk- or snap-limited law is
+:func:`box`.
+
+Conventions (the naming note of the package): ``frequency`` is in Hz,
+``damping_ratio`` is the damping ratio ``zeta`` of the mode (``0 <= zeta < 1``),
+``omega = 2 pi frequency``, ``omega_d = omega sqrt(1 - zeta^2)``,
+``t_d = 1 / (frequency sqrt(1 - zeta^2))`` the damped period and
+``K = exp(-zeta pi / sqrt(1 - zeta^2))`` the decay over half a damped period.
+
+Residual vibration is measured with the normalisation of Singer & Seering
+(1990): the amplitude of the free oscillation left when the shaper ends,
+divided by the amplitude a single unit impulse at ``t = 0`` excites. It is a
+*fraction*: ``1.0`` means "as much as unshaped", ``0.05`` means 5 %.
+
+Contents
+--------
+* :class:`Shaper` -- the value: ``amplitudes``, ``times``, ``box_widths``;
+  :meth:`Shaper.transfer`, :meth:`Shaper.convolve`.
+* Constructors ``f(frequency, damping_ratio=0.0)``: :func:`zv`, :func:`zvd`,
+  :func:`zvdd`, :func:`mzv`, :func:`ei`, :func:`two_hump_ei`,
+  :func:`three_hump_ei` (the EI family also takes ``vtol``),
+  :func:`damped_box`; :func:`box` takes a width. One registry
+  :data:`SHAPERS` and :func:`get_shaper`.
+* Analysis: :func:`residual_percentage` (the one residual formula),
+  :func:`insensitivity` (:class:`InsensitivityBand`), :func:`robustness_map`.
+
+References
+----------
+.. [SS90] N. C. Singer, W. P. Seering, "Preshaping command inputs to reduce
+   system vibration", J. Dyn. Sys., Meas., Control 112(1) (1990) 76-82.
+.. [SSS94] W. Singhose, W. Seering, N. Singer, "Residual vibration reduction
+   using vector diagrams to generate shaping inputs", J. Mech. Design 116(2)
+   (1994) 654-659.
+.. [SDS96] W. Singhose, S. Derezinski, N. Singer, "Extra-insensitive input
+   shapers for controlling flexible spacecraft", J. Guidance, Control, and
+   Dynamics 19(2) (1996) 385-391.
+.. [KL] D. Butyugin, Klipper ``klippy/extras/shaper_defs.py`` (2020-2021).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+from scipy.optimize import brentq
+
+from ._validation import (
+    ParameterError,
+    check_choice,
+    check_finite,
+    check_in_range,
+    check_nonnegative,
+    check_positive,
+)
+
+__all__ = [
+    "SHAPERS",
+    "InsensitivityBand",
+    "Shaper",
+    "box",
+    "damped_box",
+    "ei",
+    "get_shaper",
+    "insensitivity",
+    "mzv",
+    "residual_percentage",
+    "robustness_map",
+    "three_hump_ei",
+    "two_hump_ei",
+    "zv",
+    "zvd",
+    "zvdd",
+]
+
+#: Tolerance on ``sum(amplitudes) == 1``.
+_SUM_TOL = 1e-9
+#: Relative tolerance under which two impulse times are merged by ``convolve``.
+_MERGE_RTOL = 1e-12
+#: Below this ``|s w|`` the box factor is evaluated by its Taylor series.
+_SERIES_LIMIT = 1e-4
+#: ``insensitivity`` scans up to this multiple of the design frequency.
+_MAX_RATIO = 100.0
+
+
+# --------------------------------------------------------------------------- the value
+
+
+@dataclass(frozen=True, eq=False)
+class Shaper:
+    """An impulse sequence convolved with a cascade of unit-area moving averages.
+
+    Parameters
+    ----------
+    amplitudes : array_like
+        Impulse amplitudes ``A_i``, finite, summing to 1 (within 1e-9; they are
+        then rescaled to sum to 1 exactly, up to rounding). Negative values are
+        allowed (negative shapers), though every constructor here is positive.
+    times : array_like
+        Impulse times ``t_i`` (s), same length as ``amplitudes``, finite,
+        non-decreasing and starting at 0.
+    name : str
+        Label, e.g. the registry key of the constructor (``"zv"``).
+    box_widths : tuple of float
+        Widths ``w_k > 0`` (s) of the moving averages (unit-area boxes) the
+        impulse sequence is convolved with; ``()`` for a pure input shaper.
+    frequency : float or None
+        Design frequency (Hz) the shaper was built for, used by
+        :func:`insensitivity` and :func:`robustness_map`; ``None`` when there is
+        no single one (e.g. a convolution of shapers tuned to different modes).
+
+    Notes
+    -----
+    The shaper is the filter with impulse response
+    ``h(t) = sum_i A_i delta(t - t_i) * b_{w_1}(t) * ... * b_{w_m}(t)``, where
+    ``b_w`` is the box of height ``1/w`` on ``[0, w]`` and ``*`` is convolution,
+    i.e. the transfer function
+
+    .. math:: F(s) = \\sum_i A_i e^{-s t_i} \\prod_k \\frac{1 - e^{-s w_k}}{s w_k}.
+
+    Instances are immutable: the arrays are copies marked read-only. Two
+    shapers compare equal when every field is equal; two different
+    representations of the same filter (e.g. ``damped_box(f)`` and
+    ``box(1/f)``) are *not* equal -- compare :meth:`transfer` for that.
+    """
+
+    amplitudes: np.ndarray
+    times: np.ndarray
+    name: str = "custom"
+    box_widths: tuple[float, ...] = field(default=())
+    frequency: float | None = None
+
+    def __post_init__(self) -> None:
+        amplitudes = _as_vector("amplitudes", self.amplitudes)
+        amplitudes = np.array(check_finite("amplitudes", amplitudes), dtype=float, ndmin=1)
+        times = _as_vector("times", self.times)
+        times = np.array(check_nonnegative("times", times), dtype=float, ndmin=1)
+        if times.size != amplitudes.size:
+            raise ParameterError(
+                f"times must have the same length as amplitudes ({amplitudes.size}), "
+                f"got {times.size}"
+            )
+        if times[0] != 0.0:
+            raise ParameterError(f"times must start at 0, got {float(times[0])!r}")
+        if np.any(np.diff(times) < 0):
+            raise ParameterError(f"times must be non-decreasing, got {times.tolist()!r}")
+        total = float(amplitudes.sum())
+        if not abs(total - 1.0) <= _SUM_TOL:
+            raise ParameterError(
+                f"amplitudes must sum to 1 (within {_SUM_TOL:g}), got sum {total!r}"
+            )
+        amplitudes = amplitudes / total
+        if not isinstance(self.name, str) or not self.name:
+            raise ParameterError(f"name must be a non-empty string, got {self.name!r}")
+        widths = self.box_widths
+        if np.ndim(widths) == 0:
+            raise ParameterError(f"box_widths must be a sequence of widths, got {widths!r}")
+        widths = np.asarray(check_positive("box_widths", widths), dtype=float).reshape(-1)
+        frequency = self.frequency
+        if frequency is not None:
+            frequency = float(check_positive("frequency", frequency))
+        amplitudes.flags.writeable = False
+        times.flags.writeable = False
+        object.__setattr__(self, "amplitudes", amplitudes)
+        object.__setattr__(self, "times", times)
+        object.__setattr__(self, "box_widths", tuple(float(w) for w in widths))
+        object.__setattr__(self, "frequency", frequency)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Shaper):
+            return NotImplemented
+        return (
+            self.name == other.name
+            and self.box_widths == other.box_widths
+            and self.frequency == other.frequency
+            and np.array_equal(self.amplitudes, other.amplitudes)
+            and np.array_equal(self.times, other.times)
+        )
+
+    def __hash__(self) -> int:
+        return hash(
+            (
+                self.name,
+                self.box_widths,
+                self.frequency,
+                self.amplitudes.tobytes(),
+                self.times.tobytes(),
+            )
+        )
+
+    @property
+    def duration(self) -> float:
+        """Length of the filter (s): last impulse time plus the sum of the box widths."""
+        return float(self.times[-1] + math.fsum(self.box_widths))
+
+    def transfer(self, s: np.ndarray | complex) -> np.ndarray | complex:
+        """Transfer function ``F(s)`` of the shaper.
+
+        Parameters
+        ----------
+        s : array_like of complex
+            Laplace variable (rad/s), any shape.
+
+        Returns
+        -------
+        ndarray of complex or complex
+            ``F(s)``, same shape as ``s``; a Python complex for a scalar ``s``.
+
+        Notes
+        -----
+        .. math:: F(s) = \\sum_i A_i e^{-s t_i} \\prod_k B(s w_k), \\quad
+                  B(x) = \\frac{1 - e^{-x}}{x} = \\frac{-\\mathrm{expm1}(-x)}{x},
+
+        with ``B(x) = 1 - x/2 + x^2/6 - x^3/24 + x^4/120`` for ``|x| < 1e-4``, so
+        ``F(0) = 1`` exactly and there is no ``0/0``. ``F`` grows like
+        ``exp(|Re s| t)`` in the left half-plane; far there it overflows.
+        """
+        try:
+            s_arr = np.asarray(s, dtype=complex)
+        except (TypeError, ValueError):
+            raise ParameterError(f"s must be a complex number, got {s!r}") from None
+        bad = ~np.isfinite(s_arr)
+        if bad.any():
+            raise ParameterError(f"s must be finite, got {complex(s_arr[bad].flat[0])!r}")
+        out = _transfer(self.amplitudes, self.times, self.box_widths, s_arr)
+        return complex(out) if out.ndim == 0 else out
+
+    def convolve(self, other: Shaper) -> Shaper:
+        """Cascade of two shapers (apply one after the other).
+
+        Parameters
+        ----------
+        other : Shaper
+            The second filter.
+
+        Returns
+        -------
+        Shaper
+            Named ``"<self.name>*<other.name>"``; its ``frequency`` is the common
+            design frequency if both have the same one, else ``None``.
+
+        Notes
+        -----
+        ``F_{a*b}(s) = F_a(s) F_b(s)``: the impulses are convolved
+        (``A_i B_j`` at ``t_i + u_j``; times equal within ``1e-12`` of the
+        duration are merged by adding their amplitudes) and the box lists are
+        concatenated. The zeros of both factors are kept, so shapers tuned to
+        two modes cancel both (multi-mode shaping by convolution, [SS90]).
+        """
+        if not isinstance(other, Shaper):
+            raise ParameterError(f"other must be a Shaper, got {type(other).__name__}")
+        amps = np.multiply.outer(self.amplitudes, other.amplitudes).ravel()
+        times = np.add.outer(self.times, other.times).ravel()
+        order = np.argsort(times, kind="stable")
+        amps, times = amps[order], times[order]
+        tol = _MERGE_RTOL * max(float(times[-1]), 0.0)
+        new_group = np.concatenate([[True], np.diff(times) > tol])
+        group = np.cumsum(new_group) - 1
+        merged_amps = np.bincount(group, weights=amps)
+        merged_times = times[new_group]
+        same = (
+            self.frequency is not None
+            and other.frequency is not None
+            and math.isclose(self.frequency, other.frequency, rel_tol=_MERGE_RTOL)
+        )
+        return Shaper(
+            amplitudes=merged_amps / merged_amps.sum(),
+            times=merged_times,
+            name=f"{self.name}*{other.name}",
+            box_widths=self.box_widths + other.box_widths,
+            frequency=self.frequency if same else None,
+        )
+
+
+def _as_vector(name: str, value: object) -> np.ndarray:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be a 1-D array of real numbers, got {value!r}") from None
+    if arr.ndim != 1 or arr.size == 0:
+        raise ParameterError(f"{name} must be a non-empty 1-D array, got shape {arr.shape}")
+    return arr
+
+
+def _box_factor(x: np.ndarray) -> np.ndarray:
+    """``B(x) = (1 - exp(-x)) / x`` without ``0/0`` and without cancellation."""
+    small = np.abs(x) < _SERIES_LIMIT
+    x_safe = np.where(small, 1.0, x)
+    direct = -np.expm1(-x_safe) / x_safe
+    series = 1.0 - x * (1.0 / 2.0 - x * (1.0 / 6.0 - x * (1.0 / 24.0 - x / 120.0)))
+    return np.where(small, series, direct)
+
+
+def _transfer(
+    amplitudes: np.ndarray, times: np.ndarray, box_widths: tuple[float, ...], s: np.ndarray
+) -> np.ndarray:
+    """``F(s)`` for complex ``s`` of any shape (no validation)."""
+    out = np.exp(-s[..., np.newaxis] * times) @ amplitudes.astype(complex)
+    for width in box_widths:
+        out = out * _box_factor(s * width)
+    return out
+
+
+# --------------------------------------------------------------------------- constructors
+
+
+def _check_mode(frequency: object, damping_ratio: object) -> tuple[float, float]:
+    frequency = float(check_positive("frequency", frequency))
+    damping_ratio = float(check_in_range("damping_ratio", damping_ratio, 0.0, 1.0))
+    return frequency, damping_ratio
+
+
+def _check_vtol(vtol: object) -> float:
+    check_positive("vtol", vtol)
+    return float(check_in_range("vtol", vtol, 0.0, 1.0))
+
+
+def _half_period_shaper(
+    name: str, weights: list[float], frequency: float, damping_ratio: float
+) -> Shaper:
+    """Impulses ``weights[k]`` at ``k t_d / 2``, damped by ``K^k``, then normalised.
+
+    Multiplying the impulse at ``t_k`` by ``exp(-zeta omega t_k)`` (``= K^k``
+    at ``t_k = k t_d/2``) maps the undamped shaper's value at ``j omega_d`` onto
+    the damped pole exactly, so zeros stay zeros [SS90].
+    """
+    sq = math.sqrt(1.0 - damping_ratio * damping_ratio)
+    k = math.exp(-damping_ratio * math.pi / sq)
+    t_d = 1.0 / (frequency * sq)
+    n = len(weights)
+    amplitudes = np.asarray(weights, dtype=float) * k ** np.arange(n)
+    times = 0.5 * t_d * np.arange(n)
+    return Shaper(amplitudes / amplitudes.sum(), times, name, frequency=frequency)
+
+
+def zv(frequency: float, damping_ratio: float = 0.0) -> Shaper:
+    """Zero-vibration shaper: two impulses half a damped period apart.
+
+    Parameters
+    ----------
+    frequency : float
+        Natural frequency of the mode (Hz), > 0.
+    damping_ratio : float
+        Damping ratio of the mode, ``0 <= damping_ratio < 1``.
+
+    Returns
+    -------
+    Shaper
+        Named ``"zv"``, duration ``t_d / 2``.
+
+    Notes
+    -----
+    ``A = [1, K] / (1 + K)``, ``t = [0, t_d/2]``, with
+    ``K = exp(-zeta pi / sqrt(1 - zeta^2))``, ``t_d = 1/(f sqrt(1 - zeta^2))``.
+    At ``zeta = 0`` the residual is ``V(r) = |cos(pi r / 2)|``, ``r`` the ratio of
+    the actual to the design frequency. Singer & Seering [SS90]; Klipper [KL].
+    """
+    frequency, damping_ratio = _check_mode(frequency, damping_ratio)
+    return _half_period_shaper("zv", [1.0, 1.0], frequency, damping_ratio)
+
+
+def zvd(frequency: float, damping_ratio: float = 0.0) -> Shaper:
+    """Zero-vibration-and-derivative shaper: three impulses, ZV convolved with itself.
+
+    Parameters
+    ----------
+    frequency : float
+        Natural frequency of the mode (Hz), > 0.
+    damping_ratio : float
+        Damping ratio of the mode, ``0 <= damping_ratio < 1``.
+
+    Returns
+    -------
+    Shaper
+        Named ``"zvd"``, duration ``t_d``.
+
+    Notes
+    -----
+    ``A = [1, 2K, K^2] / (1 + K)^2``, ``t = [0, t_d/2, t_d]``. The residual and
+    its derivative with respect to frequency vanish at the design point; at
+    ``zeta = 0``, ``V(r) = cos^2(pi r / 2)``. Singer & Seering [SS90]; Klipper [KL].
+    """
+    frequency, damping_ratio = _check_mode(frequency, damping_ratio)
+    return _half_period_shaper("zvd", [1.0, 2.0, 1.0], frequency, damping_ratio)
+
+
+def zvdd(frequency: float, damping_ratio: float = 0.0) -> Shaper:
+    """Zero-vibration-derivative-derivative shaper: four impulses, ZV cubed.
+
+    Parameters
+    ----------
+    frequency : float
+        Natural frequency of the mode (Hz), > 0.
+    damping_ratio : float
+        Damping ratio of the mode, ``0 <= damping_ratio < 1``.
+
+    Returns
+    -------
+    Shaper
+        Named ``"zvdd"``, duration ``3 t_d / 2``.
+
+    Notes
+    -----
+    ``A = [1, 3K, 3K^2, K^3] / (1 + K)^3``, ``t = [0, t_d/2, t_d, 3 t_d/2]``:
+    the residual and its first two frequency derivatives vanish at the design
+    point; at ``zeta = 0``, ``V(r) = |cos(pi r / 2)|^3``. Singer & Seering [SS90].
+    """
+    frequency, damping_ratio = _check_mode(frequency, damping_ratio)
+    return _half_period_shaper("zvdd", [1.0, 3.0, 3.0, 1.0], frequency, damping_ratio)
+
+
+def mzv(frequency: float, damping_ratio: float = 0.0) -> Shaper:
+    """Modified ZV shaper: three impulses ``3/8`` of a damped period apart.
+
+    Parameters
+    ----------
+    frequency : float
+        Natural frequency of the mode (Hz), > 0.
+    damping_ratio : float
+        Damping ratio of the mode, ``0 <= damping_ratio < 1``.
+
+    Returns
+    -------
+    Shaper
+        Named ``"mzv"``, duration ``3 t_d / 4`` (between ZV and ZVD).
+
+    Notes
+    -----
+    ``a = [1 - 1/sqrt(2), (sqrt(2) - 1) K', (1 - 1/sqrt(2)) K'^2]`` normalised to
+    sum 1, ``t = [0, 3 t_d/8, 3 t_d/4]``, with ``K' = exp(-3 zeta pi / (4
+    sqrt(1 - zeta^2)))`` (the decay over ``3 t_d/8``). The impulses are
+    ``3 pi / 4`` apart in phase and cancel exactly at the damped pole. This is
+    Klipper's default ``mzv`` (``n = 3``, ``t = 0.75``) [KL].
+    """
+    frequency, damping_ratio = _check_mode(frequency, damping_ratio)
+    sq = math.sqrt(1.0 - damping_ratio * damping_ratio)
+    k = math.exp(-0.75 * damping_ratio * math.pi / sq)
+    t_d = 1.0 / (frequency * sq)
+    a1 = 1.0 - 1.0 / math.sqrt(2.0)
+    amplitudes = np.array([a1, (math.sqrt(2.0) - 1.0) * k, a1 * k * k])
+    times = np.array([0.0, 0.375 * t_d, 0.75 * t_d])
+    return Shaper(amplitudes / amplitudes.sum(), times, "mzv", frequency=frequency)
+
+
+def ei(frequency: float, damping_ratio: float = 0.0, vtol: float = 0.05) -> Shaper:
+    """Extra-insensitive shaper: three impulses, residual ``vtol`` at the design point.
+
+    Parameters
+    ----------
+    frequency : float
+        Natural frequency of the mode (Hz), > 0.
+    damping_ratio : float
+        Damping ratio of the mode, ``0 <= damping_ratio < 1``.
+    vtol : float
+        Tolerable residual (fraction), ``0 < vtol < 1``.
+
+    Returns
+    -------
+    Shaper
+        Named ``"ei"``, duration ``t_d``.
+
+    Notes
+    -----
+    Undamped closed form [SSS94]: ``A = [(1 + V)/4, (1 - V)/2, (1 + V)/4]``,
+    ``t = [0, t_d/2, t_d]``, ``V = vtol``; then
+    ``V(r) = |(1 + V)/2 cos(pi r) + (1 - V)/2|``: a hump of height ``vtol`` at
+    ``r = 1`` between two zeros, and ``V <= vtol`` for
+    ``arccos((3V - 1)/(1 + V)) / pi <= r <= 2 - arccos((3V - 1)/(1 + V)) / pi``
+    (about +-20 % at ``vtol = 0.05``).
+
+    Damping is applied as for the ZV family: the impulse at ``k t_d/2`` is
+    multiplied by ``K^k`` and the amplitudes renormalised. This is exact at
+    ``zeta = 0`` for every ``vtol`` and continuous in ``zeta``; at
+    ``zeta > 0`` the hump moves off the design point, stays at or below
+    ``vtol``, and the residual at the design point drops below ``vtol``.
+    Singhose's numerically optimised damped EI (curve-fitted in Klipper [KL])
+    has a slightly wider band at large damping but is fitted, not exact.
+    """
+    frequency, damping_ratio = _check_mode(frequency, damping_ratio)
+    v = _check_vtol(vtol)
+    weights = [(1.0 + v) / 4.0, (1.0 - v) / 2.0, (1.0 + v) / 4.0]
+    return _half_period_shaper("ei", weights, frequency, damping_ratio)
+
+
+def two_hump_ei(frequency: float, damping_ratio: float = 0.0, vtol: float = 0.05) -> Shaper:
+    """Two-hump extra-insensitive shaper: four impulses, two humps of height ``vtol``.
+
+    Parameters
+    ----------
+    frequency : float
+        Natural frequency of the mode (Hz), > 0.
+    damping_ratio : float
+        Damping ratio of the mode, ``0 <= damping_ratio < 1``.
+    vtol : float
+        Tolerable residual (fraction), ``0 < vtol < 1``.
+
+    Returns
+    -------
+    Shaper
+        Named ``"two_hump_ei"``, duration ``3 t_d / 2``.
+
+    Notes
+    -----
+    Undamped closed form [SDS96]: with ``V = vtol``,
+    ``X = (V^2 (sqrt(1 - V^2) + 1))^(1/3)``,
+    ``A_1 = A_4 = (3 X^2 + 2 X + 3 V^2) / (16 X)``, ``A_2 = A_3 = 1/2 - A_1``,
+    ``t = [0, t_d/2, t_d, 3 t_d/2]``. The residual is zero at the design
+    point and at two flanking frequencies, with a hump of height ``vtol``
+    between each pair. Damping as in :func:`ei` (``K^k`` weighting; the zero at
+    the design pole is kept exactly).
+    """
+    frequency, damping_ratio = _check_mode(frequency, damping_ratio)
+    v = _check_vtol(vtol)
+    v2 = v * v
+    x = (v2 * (math.sqrt(1.0 - v2) + 1.0)) ** (1.0 / 3.0)
+    a1 = (3.0 * x * x + 2.0 * x + 3.0 * v2) / (16.0 * x)
+    weights = [a1, 0.5 - a1, 0.5 - a1, a1]
+    return _half_period_shaper("two_hump_ei", weights, frequency, damping_ratio)
+
+
+def three_hump_ei(frequency: float, damping_ratio: float = 0.0, vtol: float = 0.05) -> Shaper:
+    """Three-hump extra-insensitive shaper: five impulses, three humps of height ``vtol``.
+
+    Parameters
+    ----------
+    frequency : float
+        Natural frequency of the mode (Hz), > 0.
+    damping_ratio : float
+        Damping ratio of the mode, ``0 <= damping_ratio < 1``.
+    vtol : float
+        Tolerable residual (fraction), ``0 < vtol < 1``.
+
+    Returns
+    -------
+    Shaper
+        Named ``"three_hump_ei"``, duration ``2 t_d``.
+
+    Notes
+    -----
+    Undamped closed form [SDS96]: with ``V = vtol``,
+    ``A_1 = A_5 = (1 + 3V + 2 sqrt(2 V (V + 1))) / 16``,
+    ``A_2 = A_4 = (1 - V)/4``, ``A_3 = (1 + V)/2 - 2 A_1``,
+    ``t = [0, t_d/2, t_d, 3 t_d/2, 2 t_d]``. The residual has a hump of height
+    ``vtol`` at the design point and one on each side, separated by four
+    zeros. Damping as in :func:`ei`.
+    """
+    frequency, damping_ratio = _check_mode(frequency, damping_ratio)
+    v = _check_vtol(vtol)
+    a1 = (1.0 + 3.0 * v + 2.0 * math.sqrt(2.0 * v * (v + 1.0))) / 16.0
+    a2 = (1.0 - v) / 4.0
+    weights = [a1, a2, (1.0 + v) / 2.0 - 2.0 * a1, a2, a1]
+    return _half_period_shaper("three_hump_ei", weights, frequency, damping_ratio)
+
+
+def box(width: float) -> Shaper:
+    """Moving average of unit area: the filter inside every jerk/snap-limited law.
+
+    Parameters
+    ----------
+    width : float
+        Width of the moving average (s), > 0.
+
+    Returns
+    -------
+    Shaper
+        ``Shaper([1], [0], "box", box_widths=(width,))`` with design frequency
+        ``1 / width`` (its first zero).
+
+    Notes
+    -----
+    ``F(s) = (1 - e^{-s w}) / (s w)``; for an undamped mode
+    ``V = |sinc(omega w / 2)|`` (``sinc(x) = sin(x)/x``), zero whenever ``w`` is
+    a multiple of the period (NOTES.md, "Bang-bang laws as filters"; the tuning
+    rule ``T_j = T_n`` of §4.2, eq. 23).
+    """
+    width = float(check_positive("width", width))
+    return Shaper([1.0], [0.0], "box", box_widths=(width,), frequency=1.0 / width)
+
+
+def damped_box(frequency: float, damping_ratio: float = 0.0) -> Shaper:
+    """Moving average adapted to a damped mode: a ZV pair convolved with a box.
+
+    Parameters
+    ----------
+    frequency : float
+        Natural frequency of the mode (Hz), > 0.
+    damping_ratio : float
+        Damping ratio of the mode, ``0 <= damping_ratio < 1``.
+
+    Returns
+    -------
+    Shaper
+        Named ``"damped_box"``, duration ``t_d``.
+
+    Notes
+    -----
+    ``F(s) = (1 + K e^{-s t_d/2}) / (1 + K) * (1 - e^{-s t_d/2}) / (s t_d/2)``:
+    a two-step pulse of total width ``t_d`` whose step heights are in the ratio
+    ``1 : K``. The ZV factor vanishes at the damped pole, so the residual is zero
+    for the exact ``zeta``; at ``zeta = 0`` it is the box of width ``1/f``
+    (the equal-steps tuning ``T_j = T_n`` of the paper, §4.2), and at
+    ``zeta > 0`` it is the "adapted pulse shape" the tuning rules call for.
+    """
+    frequency, damping_ratio = _check_mode(frequency, damping_ratio)
+    sq = math.sqrt(1.0 - damping_ratio * damping_ratio)
+    k = math.exp(-damping_ratio * math.pi / sq)
+    t_d = 1.0 / (frequency * sq)
+    return Shaper(
+        np.array([1.0, k]) / (1.0 + k),
+        np.array([0.0, 0.5 * t_d]),
+        "damped_box",
+        box_widths=(0.5 * t_d,),
+        frequency=frequency,
+    )
+
+
+#: Registry of shaper constructors ``f(frequency, damping_ratio) -> Shaper``,
+#: keyed by the name each one gives its shaper. :func:`box` is by width and so
+#: is not here.
+SHAPERS: dict[str, Callable[[float, float], Shaper]] = {
+    "zv": zv,
+    "zvd": zvd,
+    "zvdd": zvdd,
+    "mzv": mzv,
+    "ei": ei,
+    "two_hump_ei": two_hump_ei,
+    "three_hump_ei": three_hump_ei,
+    "damped_box": damped_box,
+}
+
+
+def get_shaper(name: str, frequency: float, damping_ratio: float = 0.0) -> Shaper:
+    """Build the registered shaper ``name`` for a mode.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`SHAPERS`; an unknown name raises with the valid ones listed.
+    frequency : float
+        Natural frequency of the mode (Hz), > 0.
+    damping_ratio : float
+        Damping ratio of the mode, ``0 <= damping_ratio < 1``.
+
+    Returns
+    -------
+    Shaper
+        ``SHAPERS[name](frequency, damping_ratio)``.
+    """
+    check_choice("shaper", name, SHAPERS)
+    return SHAPERS[name](frequency, damping_ratio)
+
+
+# --------------------------------------------------------------------------- analysis
+
+
+def _residual(shaper: Shaper, omega: np.ndarray, zeta: np.ndarray) -> np.ndarray:
+    """Singer-Seering residual for broadcast ``omega`` (rad/s), ``zeta`` (no validation).
+
+    ``V = e^{-zeta omega T} |F(p)|`` with ``p = -zeta omega + j omega_d`` and
+    ``T`` the duration equals ``|F_rev(s)|`` with ``s = zeta omega + j omega_d``
+    (``Re s >= 0``) and ``F_rev`` the time-reversed filter (impulses at
+    ``t_N - t_i``, same boxes), which never overflows.
+    """
+    s = omega * (zeta + 1j * np.sqrt(1.0 - zeta * zeta))
+    reversed_times = shaper.times[-1] - shaper.times
+    return np.abs(_transfer(shaper.amplitudes, reversed_times, shaper.box_widths, s))
+
+
+def residual_percentage(
+    shaper: Shaper, frequency: np.ndarray | float, damping_ratio: np.ndarray | float = 0.0
+) -> np.ndarray | float:
+    """Residual vibration left by a shaper on a mode, as a *fraction* (1.0 = unshaped).
+
+    Parameters
+    ----------
+    shaper : Shaper
+        The filter.
+    frequency : array_like
+        Natural frequency of the actual mode (Hz), > 0.
+    damping_ratio : array_like
+        Damping ratio of the actual mode, ``0 <= damping_ratio < 1``; broadcast
+        with ``frequency``.
+
+    Returns
+    -------
+    ndarray or float
+        ``V``, the broadcast shape of the inputs (a float for scalars). Despite
+        the name -- Singer & Seering's "percentage residual vibration" -- it is a
+        fraction: multiply by 100 for percent.
+
+    Notes
+    -----
+    Singer & Seering's normalisation [SS90]: the amplitude of the free
+    oscillation at the end ``T`` of the shaper over that excited by a unit
+    impulse at ``t = 0``,
+
+    .. math:: V(\\omega, \\zeta) = e^{-\\zeta\\omega t_N}\\sqrt{C^2 + S^2},\\quad
+              C = \\sum_i A_i e^{\\zeta\\omega t_i}\\cos(\\omega_d t_i),\\quad
+              S = \\sum_i A_i e^{\\zeta\\omega t_i}\\sin(\\omega_d t_i),
+
+    generalised to the box factors as ``V = e^{-zeta omega T} |F(p)|``,
+    ``p = -zeta omega + j omega_d``, ``T`` = :attr:`Shaper.duration` (NOTES.md,
+    "Residual vibration": the amplitude ``e^{-zeta omega T_f} |A(p)| / omega_d``).
+    It is evaluated on the time-reversed filter in the right half-plane, so
+    nothing overflows. For a non-negative shaper ``0 <= V <= 1``.
+    """
+    if not isinstance(shaper, Shaper):
+        raise ParameterError(f"shaper must be a Shaper, got {type(shaper).__name__}")
+    frequency = check_positive("frequency", frequency)
+    damping_ratio = check_in_range("damping_ratio", damping_ratio, 0.0, 1.0)
+    f, z = np.broadcast_arrays(np.asarray(frequency, dtype=float), np.asarray(damping_ratio))
+    out = _residual(shaper, 2.0 * np.pi * f, z)
+    return float(out) if out.ndim == 0 else out
+
+
+@dataclass(frozen=True)
+class InsensitivityBand:
+    """Frequency band around the design frequency where the residual stays <= ``vtol``.
+
+    Attributes
+    ----------
+    frequency : float
+        Design frequency of the shaper (Hz).
+    low : float
+        Lower edge of the band (Hz).
+    high : float
+        Upper edge of the band (Hz); ``inf`` if the residual stays below ``vtol``
+        up to 100 times the design frequency.
+    relative_width : float
+        ``(high - low) / frequency``, Singhose's insensitivity ``I``
+        (dimensionless; ``0.40`` for EI at 5 % is "+-20 %").
+    vtol : float
+        The tolerance used (fraction).
+    damping_ratio : float
+        Damping ratio of the mode the residual was evaluated on.
+    """
+
+    frequency: float
+    low: float
+    high: float
+    relative_width: float
+    vtol: float
+    damping_ratio: float
+
+
+def insensitivity(
+    shaper: Shaper,
+    vtol: float = 0.05,
+    damping_ratio: float = 0.0,
+    *,
+    frequency: float | None = None,
+) -> InsensitivityBand:
+    """Band of mode frequencies around the design one where the residual is <= ``vtol``.
+
+    Parameters
+    ----------
+    shaper : Shaper
+        The filter.
+    vtol : float
+        Tolerable residual (fraction), ``0 < vtol < 1``.
+    damping_ratio : float
+        Damping ratio of the actual mode, ``0 <= damping_ratio < 1``.
+    frequency : float or None
+        Design frequency (Hz); ``None`` uses ``shaper.frequency``.
+
+    Returns
+    -------
+    InsensitivityBand
+        The connected band containing the design frequency.
+
+    Raises
+    ------
+    ParameterError
+        If the shaper has no design frequency and none is given, or if the
+        residual at the design frequency already exceeds ``vtol``.
+
+    Notes
+    -----
+    The residual ``V(r f)`` is scanned from ``r = 1`` outwards on a grid of step
+    ``min(1e-3, 0.02 / (f T))`` (``T`` the duration; about 50 points per lobe),
+    downwards to ``r = 0`` (where ``V = 1 > vtol``) and upwards to ``r = 100``;
+    a grid point is inside if ``V <= vtol (1 + 1e-9)``, so humps that touch
+    ``vtol`` by design (EI) do not split the band. Each edge is then located by
+    :func:`scipy.optimize.brentq` on ``V - vtol`` between the last inside and
+    the first outside point. Excursions above ``vtol`` narrower than the grid
+    step are not seen.
+    """
+    if not isinstance(shaper, Shaper):
+        raise ParameterError(f"shaper must be a Shaper, got {type(shaper).__name__}")
+    v = _check_vtol(vtol)
+    zeta = float(check_in_range("damping_ratio", damping_ratio, 0.0, 1.0))
+    if frequency is None:
+        if shaper.frequency is None:
+            raise ParameterError(f"shaper {shaper.name!r} has no design frequency; pass frequency=")
+        f0 = shaper.frequency
+    else:
+        f0 = float(check_positive("frequency", frequency))
+    omega0 = 2.0 * np.pi * f0
+    zeta_arr = np.asarray(zeta)
+
+    def excess(r: np.ndarray | float) -> np.ndarray:
+        return _residual(shaper, omega0 * np.asarray(r, dtype=float), zeta_arr) - v
+
+    def excess_scalar(r: float) -> float:
+        return float(excess(r))
+
+    slack = 1e-9 * v
+    at_design = excess_scalar(1.0) + v
+    if at_design > v + slack:
+        raise ParameterError(
+            f"residual at the design frequency {f0!r} Hz is {at_design:.6g} > vtol = {v!r}: no band"
+        )
+    step = min(1e-3, 0.02 / (f0 * max(shaper.duration, 1e-300)))
+
+    def edge(direction: int) -> float:
+        limit = 0.0 if direction < 0 else _MAX_RATIO
+        chunk = 4096
+        start = 1.0
+        while (limit - start) * direction > 0:
+            r = start + direction * step * np.arange(1, chunk + 1)
+            r = np.clip(r, 0.0, _MAX_RATIO)
+            g = excess(r)
+            outside = np.flatnonzero(g > slack)
+            if outside.size:
+                i = int(outside[0])
+                a = start if i == 0 else float(r[i - 1])
+                b = float(r[i])
+                if excess_scalar(a) >= 0.0:
+                    return a
+                return float(brentq(excess_scalar, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps))
+            start = float(r[-1])
+        return 0.0 if direction < 0 else math.inf
+
+    low = edge(-1) * f0
+    high = edge(+1) * f0
+    return InsensitivityBand(
+        frequency=f0,
+        low=low,
+        high=high,
+        relative_width=(high - low) / f0,
+        vtol=v,
+        damping_ratio=zeta,
+    )
+
+
+def robustness_map(
+    shapers: Iterable[Shaper],
+    frequency_ratio: np.ndarray,
+    damping_ratio: np.ndarray | float = 0.0,
+) -> pd.DataFrame:
+    """Residual of several shapers over a grid of frequency errors and damping ratios.
+
+    Parameters
+    ----------
+    shapers : iterable of Shaper
+        Shapers with a design frequency and distinct names.
+    frequency_ratio : array_like
+        Ratios ``r = f_actual / f_design`` (> 0), 1-D.
+    damping_ratio : array_like
+        Damping ratios of the actual mode (``0 <= zeta < 1``), scalar or 1-D.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Long format, one row per (shaper, damping ratio, frequency ratio), in
+        that nesting order, with a default ``RangeIndex`` and columns
+
+        ``shaper`` (str)
+            :attr:`Shaper.name`.
+        ``frequency_ratio`` (float)
+            ``f_actual / f_design`` (dimensionless).
+        ``damping_ratio`` (float)
+            Damping ratio of the actual mode (dimensionless).
+        ``residual`` (float)
+            :func:`residual_percentage` at ``(r f_design, damping_ratio)``, a
+            fraction (1.0 = unshaped).
+
+    Notes
+    -----
+    One vectorised evaluation per shaper over the whole grid.
+    """
+    shapers = list(shapers)
+    if not shapers:
+        raise ParameterError("shapers must contain at least one Shaper, got none")
+    names: list[str] = []
+    for sh in shapers:
+        if not isinstance(sh, Shaper):
+            raise ParameterError(f"shapers must contain Shaper values, got {sh!r}")
+        if sh.frequency is None:
+            raise ParameterError(f"shaper {sh.name!r} has no design frequency")
+        if sh.name in names:
+            raise ParameterError(f"shaper names must be distinct, got {sh.name!r} twice")
+        names.append(sh.name)
+    ratio = np.asarray(check_positive("frequency_ratio", frequency_ratio), dtype=float)
+    zeta = np.asarray(check_in_range("damping_ratio", damping_ratio, 0.0, 1.0), dtype=float)
+    if ratio.ndim != 1 or zeta.ndim > 1:
+        raise ParameterError(
+            "frequency_ratio must be 1-D and damping_ratio scalar or 1-D, got shapes "
+            f"{ratio.shape} and {zeta.shape}"
+        )
+    zeta = zeta.reshape(-1)
+    z_grid = np.repeat(zeta, ratio.size)
+    r_grid = np.tile(ratio, zeta.size)
+    residual = np.concatenate(
+        [_residual(sh, 2.0 * np.pi * sh.frequency * r_grid, z_grid) for sh in shapers]
+    )
+    n = r_grid.size
+    return pd.DataFrame(
+        {
+            "shaper": np.repeat(np.array(names, dtype=object), n),
+            "frequency_ratio": np.tile(r_grid, len(shapers)),
+            "damping_ratio": np.tile(z_grid, len(shapers)),
+            "residual": residual,
+        }
+    )
