@@ -1,0 +1,545 @@
+"""Tuning: laws whose switching puts zeros on the mode poles, shaped laws, and the answer.
+
+* :func:`step_decomposition` writes a bang-bang law as delayed steps of its top
+  derivative, ``F(s) = sum A_i exp(-s T_i)`` (paper eqs. 19-21), and
+  :meth:`StepDecomposition.at` evaluates ``F`` at the mode poles: the residual
+  vanishes exactly where ``F(p) = 0``.
+* :func:`shape` convolves a law with a :class:`~motion_laws.shapers.Shaper`
+  (impulses and moving averages); the result is again an exact :class:`Law`.
+* :func:`tuned_jerk_limited` and :func:`tuned_snap_limited` hold for every
+  distance and for damped modes: a time-optimal law of one order lower is
+  convolved with the moving average of width ``T_n`` (``J_m = A_m/T_n`` when
+  ``A_m`` is reached, eq. 23), or for a damped mode with the two-step pulse of
+  width ``T_d`` whose steps are in the ratio ``1 : K``, ``K = exp(-zeta pi /
+  sqrt(1 - zeta^2))`` (:func:`~motion_laws.shapers.damped_box`). The paper's plain
+  rule ``J_m = A_m/T_n`` cancels the residual only when ``A_m`` is reached and
+  ``zeta = 0``; :func:`tuning_comparison` shows how much it leaves otherwise.
+* :func:`recommend` ranks every plain, tuned and shaped law by the time until the
+  load stays within a tolerance, worst case over a frequency uncertainty.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from numpy.polynomial import Polynomial
+
+from ._validation import ParameterError, check_in_range, check_positive
+from .axis import FlexibleMode
+from .law import Law, Segment
+from .laws import LAWS, bang_bang_acceleration, jerk_limited
+from .shapers import SHAPERS, Shaper, damped_box
+from .vibration import vibration_graph
+
+__all__ = [
+    "StepDecomposition",
+    "law_robustness_map",
+    "recommend",
+    "shape",
+    "step_decomposition",
+    "tuned_jerk_limited",
+    "tuned_multimode",
+    "tuned_snap_limited",
+    "tuning_comparison",
+]
+
+
+# --------------------------------------------------------------------------- convolution
+def _derivative_piece(law: Law, j: int, order: int, offset: float) -> tuple[np.ndarray, tuple]:
+    """Derivative ``order`` of segment ``j`` re-expanded at local time ``offset``.
+
+    Returns ascending polynomial coefficients in the new local time and the
+    harmonic ``(W, hc, hs)`` of that derivative, also re-phased.
+    """
+    k = law.coeffs.shape[0]
+    descending = [law.coeffs[i, j] * math.perm(k - 1 - i, order) for i in range(k - order)]
+    poly = Polynomial(descending[::-1] or [0.0])
+    if offset:
+        poly = poly(Polynomial([offset, 1.0]))
+    harmonic = (0.0, 0.0, 0.0)
+    if law.harmonic is not None and law.harmonic[0, j] != 0.0:
+        w, hc, hs = law.harmonic[:, j]
+        phase = w * offset + order * math.pi / 2
+        c, s = math.cos(phase), math.sin(phase)
+        harmonic = (w, w**order * (hc * c + hs * s), w**order * (hs * c - hc * s))
+    return poly.coef, harmonic
+
+
+def _superpose(law: Law, shifts: Sequence[float], weights: Sequence[float], order: int) -> list:
+    """Segments of ``sum_k weights[k] * d^order x(t - shifts[k]) / dt^order`` (order >= 1)."""
+    edges = sorted({b + s for s in shifts for b in law.breaks})
+    segments = []
+    for lo, hi in itertools.pairwise(edges):
+        if hi <= lo:
+            continue
+        mid = 0.5 * (lo + hi)
+        poly = np.zeros(1)
+        w_total, hc_total, hs_total = 0.0, 0.0, 0.0
+        for s, weight in zip(shifts, weights, strict=True):
+            local = mid - s
+            if local < 0.0 or local >= law.duration:
+                continue  # at rest before the move, holding after it: derivatives are zero
+            j = min(int(np.searchsorted(law.breaks, local, side="right")) - 1, law.n_segments - 1)
+            coef, (w, hc, hs) = _derivative_piece(law, j, order, lo - s - law.breaks[j])
+            poly = np.pad(poly, (0, max(0, coef.size - poly.size)))
+            poly[: coef.size] += weight * coef
+            if w:
+                if w_total and not math.isclose(w, w_total, rel_tol=1e-12):
+                    raise ParameterError(
+                        "shape cannot superpose harmonics of different frequencies"
+                    )
+                w_total = w
+                hc_total += weight * hc
+                hs_total += weight * hs
+        harmonic = (w_total, hc_total, hs_total) if w_total else None
+        segments.append(Segment(hi - lo, tuple(poly), harmonic))
+    return segments
+
+
+def shape(law: Law, shaper: Shaper) -> Law:
+    """The law convolved with a shaper: again an exact, evaluable law.
+
+    Parameters
+    ----------
+    law : Law
+        The move.
+    shaper : Shaper
+        Impulses ``(amplitudes, times)`` and moving averages ``box_widths``.
+
+    Returns
+    -------
+    Law
+        Named ``"<law>*<shaper>"``, lasting ``T_f + shaper.duration``, same
+        distance. Peaks never grow for shapers with non-negative amplitudes.
+
+    Notes
+    -----
+    Impulses: ``x_s(t) = sum A_i x(t - t_i)`` (its acceleration is superposed and
+    integrated exactly). A box of width ``w``: ``x_s'' = (v(t) - v(t - w)) / w``.
+    The residual transform is multiplied by the shaper's ``F(p)``.
+    """
+    if not isinstance(law, Law):
+        raise ParameterError(f"law must be a motion_laws.Law, got {type(law).__name__}")
+    if not isinstance(shaper, Shaper):
+        raise ParameterError(f"shaper must be a motion_laws.shapers.Shaper, got {shaper!r}")
+    if law.n_segments == 0:
+        return law
+    name = f"{law.name}*{shaper.name}"
+    limits = dict(law.limits)
+    current = law
+    if shaper.times.size > 1 or shaper.times[0] != 0.0:
+        segments = _superpose(current, shaper.times, shaper.amplitudes, 2)
+        current = Law.from_segments(name, segments, top=2, distance=law.distance, limits=limits)
+    for width in shaper.box_widths:
+        segments = _superpose(current, (0.0, width), (1.0 / width, -1.0 / width), 1)
+        current = Law.from_segments(name, segments, top=2, distance=law.distance, limits=limits)
+    return Law(name, current.breaks, current.coeffs, current.distance, limits, current.harmonic)
+
+
+# --------------------------------------------------------------------------- eqs. 19-21
+@dataclass(frozen=True)
+class StepDecomposition:
+    """A bang-bang law as delayed steps of its derivative of ``order`` (eq. 19).
+
+    Attributes
+    ----------
+    order : int
+        The piecewise-constant derivative (2 acceleration, 3 jerk, 4 snap).
+    amplitudes : ndarray
+        Step heights ``A_i`` (SI units of that derivative).
+    times : ndarray
+        Step instants ``T_i`` (s).
+    """
+
+    order: int
+    amplitudes: np.ndarray
+    times: np.ndarray
+
+    def at(self, s: object) -> np.ndarray:
+        """``F(s) = sum A_i exp(-s T_i)`` at complex ``s`` (vectorised)."""
+        s = np.asarray(s, dtype=complex)
+        return np.exp(-s[..., None] * self.times) @ self.amplitudes
+
+    def at_mode(self, mode: FlexibleMode) -> complex:
+        """``F`` at the mode pole ``-zeta omega + j omega_d``: zero iff no residual.
+
+        Notes
+        -----
+        Eq. 21: ``sum A_i e^{zeta omega T_i} cos(omega_d T_i) = 0`` and
+        ``sum A_i e^{zeta omega T_i} sin(omega_d T_i) = 0``, i.e. ``F(p) = 0``.
+        """
+        return complex(self.at(mode.poles[0]))
+
+
+def step_decomposition(law: Law) -> StepDecomposition:
+    """Decompose a law whose top derivative is piecewise constant into delayed steps.
+
+    Raises ``ValueError`` for a law that has no piecewise-constant derivative of
+    order 2..4 (the smooth laws).
+    """
+    if law.harmonic is not None and np.any(law.harmonic[1:] != 0):
+        raise ParameterError(f"law {law.name!r} is harmonic: it has no step decomposition")
+    degree = law.coeffs.shape[0] - 1
+    if not 2 <= degree <= 4:
+        raise ParameterError(
+            f"law {law.name!r} has degree {degree}; a bang-bang law has degree 2..4"
+        )
+    tops = law.coeffs[0] * math.factorial(degree)  # the constant top derivative per segment
+    values = np.concatenate([[0.0], tops, [0.0]])
+    jumps = np.diff(values)
+    keep = jumps != 0.0
+    return StepDecomposition(degree, jumps[keep], law.breaks[keep])
+
+
+# --------------------------------------------------------------------------- tuned laws
+def _check_mode(mode: object) -> FlexibleMode:
+    if not isinstance(mode, FlexibleMode):
+        raise ParameterError(f"mode must be a FlexibleMode, got {type(mode).__name__}")
+    return mode
+
+
+def _tuned(name: str, base: Law, modes: Sequence[FlexibleMode]) -> Law:
+    shaped = base
+    for mode in modes:
+        shaped = shape(shaped, damped_box(mode.frequency, mode.zeta))
+    limits = dict(base.limits)
+    for i, mode in enumerate(modes):
+        suffix = "" if len(modes) == 1 else f"_{i + 1}"
+        limits[f"frequency{suffix}"] = mode.frequency
+        limits[f"damping_ratio{suffix}"] = mode.zeta
+    return Law(name, shaped.breaks, shaped.coeffs, shaped.distance, limits, shaped.harmonic)
+
+
+def tuned_jerk_limited(
+    distance: float, mode: FlexibleMode, *, a_max: float, v_max: float | None = None
+) -> Law:
+    """A jerk-limited law with no residual vibration on ``mode``, for every distance.
+
+    Parameters
+    ----------
+    distance : float
+        Signed distance (m).
+    mode : FlexibleMode
+        The mode to cancel (any damping in [0, 1)).
+    a_max : float
+        Acceleration limit (m/s^2), > 0.
+    v_max : float, optional
+        Velocity limit (m/s), > 0.
+
+    Returns
+    -------
+    Law
+        ``"tuned_jerk_limited"``: peaks within ``a_max`` and ``v_max``.
+
+    Notes
+    -----
+    The time-optimal trapezoid convolved with a box of width ``T_n`` (at
+    ``zeta = 0``): a double S whose jerk steps last ``T_n`` exactly, so
+    ``J_m = A_m/T_n`` (eq. 23) when ``A_m`` is reached, and the factor
+    ``1 - exp(-s T_n)`` of ``F(s)`` cancels the mode whatever the distance. For
+    ``zeta > 0`` the box becomes the damped box: each jerk pulse is two steps of
+    widths ``T_d/2`` with heights ``1 : K``, zero of ``F`` on the damped pole.
+    Move time ``T_trapezoid + T_d``.
+    """
+    mode = _check_mode(mode)
+    base = bang_bang_acceleration(distance, a_max=a_max, v_max=v_max)
+    return _tuned("tuned_jerk_limited", base, [mode])
+
+
+def tuned_snap_limited(
+    distance: float,
+    mode: FlexibleMode,
+    *,
+    a_max: float,
+    j_max: float | None = None,
+    v_max: float | None = None,
+) -> Law:
+    """A snap-limited law with no residual vibration on ``mode``, for every distance.
+
+    Parameters
+    ----------
+    distance : float
+        Signed distance (m).
+    mode : FlexibleMode
+        The mode to cancel.
+    a_max : float
+        Acceleration limit (m/s^2), > 0.
+    j_max : float, optional
+        Jerk limit (m/s^3), > 0. Default ``a_max / T_n``, the paper's jerk tuning:
+        the law then has a double zero on the mode (robust like ZVD).
+    v_max : float, optional
+        Velocity limit (m/s), > 0.
+
+    Returns
+    -------
+    Law
+        ``"tuned_snap_limited"``.
+
+    Notes
+    -----
+    The time-optimal jerk-limited law convolved with the (damped) box of width
+    ``T_n``: snap steps of duration ``T_n``, ``S_m = J_m/T_n`` (paper §6).
+    """
+    mode = _check_mode(mode)
+    if j_max is None:
+        j_max = check_positive("a_max", a_max) * mode.frequency
+    base = jerk_limited(distance, a_max=a_max, j_max=j_max, v_max=v_max)
+    return _tuned("tuned_snap_limited", base, [mode])
+
+
+def tuned_multimode(
+    distance: float, modes: Sequence[FlexibleMode], *, a_max: float, v_max: float | None = None
+) -> Law:
+    """A law that cancels several modes at once: one (damped) box per mode.
+
+    With two modes this is a snap-limited law whose jerk width cancels one mode
+    and snap width the other. Move time ``T_trapezoid + sum T_d,k``.
+    """
+    modes = [_check_mode(m) for m in modes]
+    if not modes:
+        raise ParameterError("modes must not be empty")
+    base = bang_bang_acceleration(distance, a_max=a_max, v_max=v_max)
+    return _tuned("tuned_multimode", base, modes)
+
+
+# --------------------------------------------------------------------------- tables
+def _residual(law: Law, frequency: np.ndarray, zeta: np.ndarray | float) -> np.ndarray:
+    """Residual amplitude (m) of ``law`` on modes of these frequencies (Hz) and zeta."""
+    frequency = np.asarray(frequency, dtype=float)
+    if law.n_segments == 0:
+        return np.zeros(np.broadcast(frequency, zeta).shape)
+    graph = vibration_graph(law, law.duration * frequency, zeta, residual_only=True)
+    return graph["residual"].to_numpy() * abs(law.distance)
+
+
+def tuning_comparison(
+    distances: Sequence[float],
+    frequency: float,
+    *,
+    a_max: float,
+    v_max: float | None = None,
+    zetas: Sequence[float] = (0.0, 0.05, 0.1),
+) -> pd.DataFrame:
+    """The paper's plain rule against the tuned laws, on short and long moves.
+
+    Parameters
+    ----------
+    distances : sequence of float
+        Move distances (m).
+    frequency : float
+        Mode frequency (Hz).
+    a_max, v_max : float
+        Limits.
+    zetas : sequence of float
+        Mode damping ratios to compare at (the tuned laws are designed for each).
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``distance`` (m), ``zeta``, ``rule`` (``"plain_jerk"``: ``J = A/T_n``;
+        ``"plain_snap"``: ``J = A/T_n, S = J/T_n``; ``"tuned_jerk"``,
+        ``"tuned_snap"``), ``duration`` (s), ``a_peak`` (m/s^2), ``residual`` (m)
+        and ``residual_relative`` (residual / distance).
+    """
+    frequency = check_positive("frequency", frequency)
+    a_max = check_positive("a_max", a_max)
+    rows = []
+    for distance in distances:
+        distance = check_positive("distance", distance)
+        for zeta in zetas:
+            mode = FlexibleMode(frequency, zeta)
+            j = a_max * frequency
+            laws = {
+                "plain_jerk": jerk_limited(distance, a_max=a_max, j_max=j, v_max=v_max),
+                "plain_snap": LAWS["snap_limited"].function(
+                    distance, a_max=a_max, j_max=j, s_max=j * frequency, v_max=v_max
+                ),
+                "tuned_jerk": tuned_jerk_limited(distance, mode, a_max=a_max, v_max=v_max),
+                "tuned_snap": tuned_snap_limited(distance, mode, a_max=a_max, v_max=v_max),
+            }
+            for rule, law in laws.items():
+                residual = float(_residual(law, np.array([frequency]), zeta)[0])
+                rows.append(
+                    {
+                        "distance": distance,
+                        "zeta": float(zeta),
+                        "rule": rule,
+                        "duration": law.duration,
+                        "a_peak": law.peaks.acceleration,
+                        "residual": residual,
+                        "residual_relative": residual / distance,
+                    }
+                )
+    return pd.DataFrame(rows)
+
+
+def law_robustness_map(
+    laws: Mapping[str, Law],
+    frequency: float,
+    frequency_ratio: object,
+    damping_ratio: object = 0.0,
+) -> pd.DataFrame:
+    """Residual of each law when the actual mode differs from the design one.
+
+    Parameters
+    ----------
+    laws : mapping of str to Law
+        The laws (for example tuned at ``frequency``).
+    frequency : float
+        Design frequency (Hz).
+    frequency_ratio : array_like
+        Actual over design frequency, > 0.
+    damping_ratio : array_like
+        Actual damping ratio(s), broadcast with ``frequency_ratio``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``law``, ``frequency_ratio``, ``damping_ratio``, ``residual`` (m) and
+        ``residual_relative`` (residual / |D|).
+    """
+    frequency = check_positive("frequency", frequency)
+    ratio = np.asarray(check_positive("frequency_ratio", frequency_ratio), dtype=float)
+    zeta = np.asarray(check_in_range("damping_ratio", damping_ratio, 0.0, 1.0), dtype=float)
+    ratio, zeta = (a.ravel() for a in np.broadcast_arrays(ratio, zeta))
+    frames = []
+    for name, law in laws.items():
+        residual = _residual(law, frequency * ratio, zeta)
+        frames.append(
+            pd.DataFrame(
+                {
+                    "law": name,
+                    "frequency_ratio": ratio,
+                    "damping_ratio": zeta,
+                    "residual": residual,
+                    "residual_relative": residual / abs(law.distance),
+                }
+            )
+        )
+    return pd.concat(frames, ignore_index=True)
+
+
+# --------------------------------------------------------------------------- the answer
+def _settling_time(
+    residual: np.ndarray, tolerance: float, omega: np.ndarray, zeta: float
+) -> np.ndarray:
+    """Time for the envelope ``R exp(-zeta omega t)`` to fall below ``tolerance``.
+
+    ``ln(R / tol) / (zeta omega)`` where ``R > tol``, 0 elsewhere; ``inf`` for an
+    undamped mode that starts above the tolerance.
+    """
+    excess = np.log(np.maximum(residual, tolerance) / tolerance)
+    if zeta == 0.0:
+        return np.where(excess > 0.0, np.inf, 0.0)
+    return excess / (zeta * omega)
+
+
+def recommend(
+    distance: float,
+    mode: FlexibleMode,
+    *,
+    a_max: float,
+    v_max: float | None = None,
+    tolerance: float,
+    frequency_uncertainty: float = 0.0,
+    j_max: float | None = None,
+    s_max: float | None = None,
+    n_frequencies: int = 41,
+) -> pd.DataFrame:
+    """Rank every law, tuned law and shaped law by the time to settle within a tolerance.
+
+    Parameters
+    ----------
+    distance : float
+        Move distance (m), != 0.
+    mode : FlexibleMode
+        The nominal mode; tuned and shaped laws are designed for it.
+    a_max : float
+        Acceleration limit (m/s^2).
+    v_max : float, optional
+        Velocity limit (m/s).
+    tolerance : float
+        Position tolerance on the load (m), > 0.
+    frequency_uncertainty : float
+        Relative uncertainty ``u`` on the mode frequency, in [0, 1): the worst
+        case over ``[f (1 - u), f (1 + u)]`` is taken.
+    j_max, s_max : float, optional
+        Limits of the plain jerk- and snap-limited laws; default the paper's
+        tuning ``A/T_n`` and ``J/T_n``.
+    n_frequencies : int
+        Frequencies sampled over the uncertainty band (odd, so the nominal one
+        is included).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Sorted by ``time_to_tolerance``: ``candidate`` (name), ``kind``
+        (``"plain"``, ``"tuned"``, ``"shaped"``), ``move_time`` (s),
+        ``residual`` (m, worst case), ``settling_time`` (s, after the move, for
+        the residual envelope ``R exp(-zeta omega t)`` to fall below the
+        tolerance; ``inf`` if it never does), ``time_to_tolerance`` (s,
+        ``move_time + settling_time``).
+
+    Notes
+    -----
+    The paper's trade-off between move time and accuracy turned into one number
+    per candidate. The error after the move is the free vibration (eqs. 4-5).
+    """
+    mode = _check_mode(mode)
+    distance = float(check_positive("distance", abs(float(distance)))) * math.copysign(
+        1.0, float(distance)
+    )
+    tolerance = check_positive("tolerance", tolerance)
+    u = check_in_range("frequency_uncertainty", frequency_uncertainty, 0.0, 1.0)
+    a_max = check_positive("a_max", a_max)
+    pool = {
+        "a_max": a_max,
+        "v_max": v_max,
+        "j_max": a_max * mode.frequency if j_max is None else j_max,
+        "s_max": None if s_max is None else s_max,
+    }
+    if pool["s_max"] is None:
+        pool["s_max"] = pool["j_max"] * mode.frequency
+    candidates: dict[str, tuple[str, Law]] = {
+        name: ("plain", spec.build(distance, **pool)) for name, spec in LAWS.items()
+    }
+    candidates["tuned_jerk_limited"] = (
+        "tuned", tuned_jerk_limited(distance, mode, a_max=a_max, v_max=v_max)
+    )
+    candidates["tuned_snap_limited"] = (
+        "tuned", tuned_snap_limited(distance, mode, a_max=a_max, v_max=v_max)
+    )
+    reference = candidates["bang_bang_acceleration"][1]
+    for name, constructor in SHAPERS.items():
+        shaper = constructor(mode.frequency, mode.zeta)
+        candidates[f"bang_bang_acceleration*{name}"] = ("shaped", shape(reference, shaper))
+    frequencies = mode.frequency * np.linspace(1.0 - u, 1.0 + u, n_frequencies if u else 1)
+    rows = []
+    for name, (kind, law) in candidates.items():
+        residual = _residual(law, frequencies, mode.zeta)
+        settling = float(
+            _settling_time(residual, tolerance, 2 * math.pi * frequencies, mode.zeta).max()
+        )
+        rows.append(
+            {
+                "candidate": name,
+                "kind": kind,
+                "move_time": law.duration,
+                "residual": float(residual.max()),
+                "settling_time": settling,
+                "time_to_tolerance": law.duration + settling,
+            }
+        )
+    table = pd.DataFrame(rows).sort_values(
+        ["time_to_tolerance", "residual", "move_time"], ignore_index=True
+    )
+    table.attrs.update(tolerance=tolerance, frequency_uncertainty=u, frequency=mode.frequency,
+                       damping_ratio=mode.zeta, distance=distance)
+    return table
+
+
