@@ -91,32 +91,37 @@ def plan_snap_limited(
     -----
     Minimising ``T = D/v + v/a + a/j + j/s`` under the limits and the plateau
     orderings ``w_3 >= w_4``, ``w_2 >= w_3 + w_4``, ``w_1 >= w_2 + w_3 + w_4``
-    separates level by level: the snap limit is always reached, and each other
-    level either reaches its limit or stops on its ordering (the unconstrained
-    minimum of each level lies beyond its ordering boundary):
+    (a convex programme in the log-widths) separates level by level. The snap
+    limit is always reached; every other level either reaches its limit or stops
+    on its ordering, because the unconstrained minimum of each level lies beyond
+    its ordering boundary:
 
-    * ``j = min(j_max, sqrt(a s))``, so that ``h(a) = w_3 + w_4`` is
-      ``a/j_max + j_max/s`` or ``2 sqrt(a/s)``;
-    * ``a = min(a_max, a*(v))`` with ``v = a* h(a*)``, i.e.
+    * ``j = min(j_max, sqrt(a s))``; the time to reach ``a`` is then
+      ``h(a) = w_3 + w_4 = a/j_max + j_max/s`` or ``2 sqrt(a/s)``;
+    * ``a = min(a_max, a*)`` with ``v = a* h(a*)``:
       ``a* = 2 v j/(j^2/s + sqrt(j^4/s^2 + 4 v j))`` if ``v >= 2 j^3/s^2``,
       else ``a* = (v^2 s/4)^{1/3}``;
-    * ``v = min(v_max, v*)`` with ``D = 2 v* h(a)`` ... solved per case:
-      ``a_max`` reached (``D >= 2 a_max h(a_max)^2``):
-      ``v* = 2D/(h + sqrt(h^2 + 4D/a_max))``;
-      only ``j_max`` reached (``D >= 8 j^4/s^3``): ``u = w_3 + w_4`` solves
-      ``u^2 (u - j/s) = D/(2j)``, ``u = t/3 + c + t^2/(9c)`` with ``t = j/s`` and
-      ``c^3 = t^3/27 + q/2 + sqrt(q t^3/27 + q^2/4)``, ``q = D/(2j)``,
-      ``v* = j (u - t) u``; neither reached: widths ``(4w, 2w, w, w)`` with
-      ``w = (D/(8 s))^{1/4}``, ``T_f = 8w``.
+    * ``v = min(v_max, v*)`` with ``D = v* (w_2 + w_3 + w_4)``:
+
+      - ``a_max`` reached (``D >= 2 a_max h(a_max)^2``):
+        ``v* = 2D/(h + sqrt(h^2 + 4D/a_max))``, ``h = h(a_max)``;
+      - only ``j_max`` reached (``D >= 8 j^4/s^3``): ``u = w_3 + w_4`` solves
+        ``u^2 (u - t) = q`` with ``t = j/s``, ``q = D/(2j)``; Cardano with positive
+        terms only, ``u = t/3 + c + t^2/(9c)``,
+        ``c^3 = t^3/27 + q/2 + sqrt(q t^3/27 + q^2/4)``, and ``v* = j (u - t) u``;
+      - neither reached: widths ``(4w, 2w, w, w)``, ``w = (D/(8 s))^{1/4}``,
+        ``T_f = 8w``.
 
     Tied widths are set equal explicitly, so the orderings hold exactly.
 
-    Within this family the result is the optimum. It is the time-optimal
-    snap-bounded move when ``v_max`` is reached. When ``v_max`` is not
-    reached, the cascade brings the jerk back to zero where the acceleration
-    changes sign, and a faster snap-bounded profile exists (3 snap switches
-    instead of 5 when only the snap limit matters:
-    ``T_f = 8 (D/(8 s))^{1/4}`` against about ``4.48 (D/s)^{1/4}``).
+    The cascade family is not the time-optimal set of all snap-bounded moves.
+    When ``v_max`` is not reached, the cascade brings the jerk back to zero where
+    the acceleration changes sign: with only the snap limit active the optimum
+    has 3 snap switches (at ``t_1 = (1 - 1/sqrt 2) T/2``, ``T/2``, ``T - t_1``) and
+    lasts ``2 (24 D/s)^{1/4}``; the cascade, ``8 (D/(8 s))^{1/4}``, is 7.5 % longer. With
+    ``j_max`` reached, the optimum is the cascade with ``w_1 = w_2 + w_3``
+    (0.3-1.3 % faster in the tests). Where ``v_max`` is reached, the gap found by
+    a discretised time-optimal search is below 0.05 %.
     """
     distance = check_finite("distance", distance)
     a_max = check_positive("a_max", a_max)
