@@ -179,8 +179,28 @@ class StepDecomposition:
 def step_decomposition(law: Law) -> StepDecomposition:
     """Decompose a law whose top derivative is piecewise constant into delayed steps.
 
-    Raises ``ValueError`` for a law that has no piecewise-constant derivative of
-    order 2..4 (the smooth laws).
+    Parameters
+    ----------
+    law : Law
+        A bang-bang law (acceleration, jerk or snap), or one made from it by
+        :func:`shape` (impulses and moving averages keep it piecewise polynomial).
+
+    Returns
+    -------
+    StepDecomposition
+        The steps of the derivative of order ``n`` = the law's degree.
+
+    Raises
+    ------
+    ValueError
+        For a law that has no piecewise-constant derivative of order 2..4 (the
+        smooth laws, and a law of zero distance).
+
+    Notes
+    -----
+    With the steps ``u(t) = sum A_i H(t - T_i)`` the acceleration is the
+    ``(n - 2)``-fold integral of ``u``, so ``A(p) = F(p) / p^{n-1}`` and the
+    residual is ``e^{-zeta omega T_f} |F(p)| / (omega_d omega^{n-1})``.
     """
     if law.harmonic is not None and np.any(law.harmonic[1:] != 0):
         raise ParameterError(f"law {law.name!r} is harmonic: it has no step decomposition")
@@ -270,8 +290,11 @@ def tuned_snap_limited(
     a_max : float
         Acceleration limit (m/s^2), > 0.
     j_max : float, optional
-        Jerk limit (m/s^3), > 0. Default ``a_max / T_n``, the paper's jerk tuning:
-        the law then has a double zero on the mode (robust like ZVD).
+        Jerk limit (m/s^3), > 0. Default ``a_max / T_n``, the paper's jerk tuning.
+        When the time-optimal jerk-limited law at that jerk reaches ``a_max``
+        and ``zeta = 0``, its jerk steps also last ``T_n`` and the law has a
+        double zero on the mode (robust like ZVD); on shorter moves (``a_max``
+        not reached) or for a damped mode the zero is single.
     v_max : float, optional
         Velocity limit (m/s), > 0.
 
@@ -297,8 +320,29 @@ def tuned_multimode(
 ) -> Law:
     """A law that cancels several modes at once: one (damped) box per mode.
 
-    With two modes this is a snap-limited law whose jerk width cancels one mode
-    and snap width the other. Move time ``T_trapezoid + sum T_d,k``.
+    Parameters
+    ----------
+    distance : float
+        Signed distance (m).
+    modes : sequence of FlexibleMode
+        The modes to cancel, at least one.
+    a_max : float
+        Acceleration limit (m/s^2), > 0.
+    v_max : float, optional
+        Velocity limit (m/s), > 0.
+
+    Returns
+    -------
+    Law
+        ``"tuned_multimode"``; its limits record each mode, as ``frequency``
+        and ``damping_ratio`` for one mode, ``frequency_1``,
+        ``damping_ratio_1``, ``frequency_2``, ... for several.
+
+    Notes
+    -----
+    The time-optimal trapezoid convolved with :func:`~motion_laws.shapers.damped_box`
+    of each mode. With two modes this is a snap-limited law whose jerk width
+    cancels one mode and snap width the other. Move time ``T_trapezoid + sum T_d,k``.
     """
     modes = [_check_mode(m) for m in modes]
     if not modes:
@@ -409,6 +453,12 @@ def law_robustness_map(
     ratio, zeta = (a.ravel() for a in np.broadcast_arrays(ratio, zeta))
     frames = []
     for name, law in laws.items():
+        if not isinstance(law, Law):
+            raise ParameterError(f"laws[{name!r}] must be a motion_laws.Law, got {law!r}")
+        if law.distance == 0.0:
+            raise ParameterError(
+                f"laws[{name!r}] has zero distance: its relative residual is undefined"
+            )
         residual = _residual(law, frequency * ratio, zeta)
         frames.append(
             pd.DataFrame(
@@ -467,13 +517,16 @@ def recommend(
         Position tolerance on the load (m), > 0.
     frequency_uncertainty : float
         Relative uncertainty ``u`` on the mode frequency, in [0, 1): the worst
-        case over ``[f (1 - u), f (1 + u)]`` is taken.
+        case over ``n_frequencies`` evenly spaced frequencies of
+        ``[f (1 - u), f (1 + u)]`` is taken (a hump of the residual narrower
+        than the grid step can be slightly underestimated).
     j_max, s_max : float, optional
         Limits of the plain jerk- and snap-limited laws; default the paper's
         tuning ``A/T_n`` and ``J/T_n``.
     n_frequencies : int
-        Frequencies sampled over the uncertainty band (odd, so the nominal one
-        is included).
+        Frequencies sampled over the uncertainty band: an odd integer >= 3, so
+        that both edges and the nominal frequency are included (unused when
+        ``frequency_uncertainty`` is 0).
 
     Returns
     -------
@@ -496,6 +549,13 @@ def recommend(
     )
     tolerance = check_positive("tolerance", tolerance)
     u = check_in_range("frequency_uncertainty", frequency_uncertainty, 0.0, 1.0)
+    if (
+        isinstance(n_frequencies, bool)
+        or not isinstance(n_frequencies, (int, np.integer))
+        or n_frequencies < 3
+        or n_frequencies % 2 == 0
+    ):
+        raise ParameterError(f"n_frequencies must be an odd integer >= 3, got {n_frequencies!r}")
     a_max = check_positive("a_max", a_max)
     pool = {
         "a_max": a_max,
