@@ -6,7 +6,7 @@ mouvement aux systèmes de positionnement à dynamique élevée*, Mécanique &
 Industries 8 (2007) 407-417, and beyond.
 """
 
-from . import shapers
+from . import shapers, tuning
 from ._validation import ParameterError
 from .axis import FlexibleMode, TwoMassAxis
 from .bench import BENCH, TestBench
@@ -75,6 +75,7 @@ __all__ = [
     "sine_acceleration",
     "sine_squared_acceleration",
     "snap_limited",
+    "tuning",
     "vibration",
     "vibration_graph",
     "vibration_graphs",

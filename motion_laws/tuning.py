@@ -38,9 +38,12 @@ from .vibration import vibration_graph
 
 __all__ = [
     "StepDecomposition",
+    "law_from_steps",
     "law_robustness_map",
     "recommend",
     "shape",
+    "solve_amplitudes",
+    "solve_jerk_switching",
     "step_decomposition",
     "tuned_jerk_limited",
     "tuned_multimode",
@@ -214,6 +217,194 @@ def step_decomposition(law: Law) -> StepDecomposition:
     jumps = np.diff(values)
     keep = jumps != 0.0
     return StepDecomposition(degree, jumps[keep], law.breaks[keep])
+
+
+def law_from_steps(
+    name: str,
+    steps: StepDecomposition,
+    *,
+    distance: float,
+    limits: Mapping[str, float] | None = None,
+) -> Law:
+    """The law whose derivative of order ``steps.order`` is ``sum A_i H(t - T_i)``.
+
+    Parameters
+    ----------
+    name : str
+        Name of the law.
+    steps : StepDecomposition
+        Step heights and instants; the heights must sum to zero.
+    distance : float
+        The distance the steps move (checked on integration).
+    limits : mapping, optional
+        Recorded on the law.
+
+    Returns
+    -------
+    Law
+    """
+    amplitudes = np.asarray(steps.amplitudes, dtype=float)
+    scale = float(np.abs(amplitudes).max(initial=0.0))
+    if abs(amplitudes.sum()) > 1e-9 * scale:
+        raise ParameterError(
+            f"step heights must sum to 0 for a move that ends at rest, got {amplitudes.sum()!r}"
+        )
+    values = np.cumsum(amplitudes)[:-1]
+    segments = [
+        Segment(float(h), (float(v),))
+        for h, v in zip(np.diff(steps.times), values, strict=True)
+    ]
+    return Law.from_segments(name, segments, top=steps.order, distance=distance,
+                             limits=dict(limits or {}))
+
+
+def solve_amplitudes(
+    times: object, modes: Sequence[FlexibleMode], *, order: int, distance: float
+) -> StepDecomposition:
+    """Step heights at given switching instants that cancel the modes (eqs. 19-21).
+
+    Parameters
+    ----------
+    times : array_like
+        Switching instants ``T_i`` (s), increasing, ``T_0 = 0``.
+    modes : sequence of FlexibleMode
+        The modes whose poles must be zeros of ``F`` (damped modes included).
+    order : int
+        Order ``n`` of the stepped derivative (2 acceleration, 3 jerk, 4 snap).
+    distance : float
+        Distance of the rest-to-rest move (m).
+
+    Returns
+    -------
+    StepDecomposition
+        The least-norm heights that solve every condition.
+
+    Raises
+    ------
+    ValueError
+        If no heights at these instants satisfy all the conditions (too few
+        switching instants for the number of modes).
+
+    Notes
+    -----
+    Linear in the heights ``A_i``: rest to rest needs ``sum A_i T_i^k = 0`` for
+    ``k < n`` and ``(-1)^n sum A_i T_i^n / n! = D``; each mode pole ``p`` adds
+    ``Re F(p) = Im F(p) = 0`` with ``F(p) = sum A_i e^{-p T_i}`` (eq. 21). The
+    instants are scaled by the last one for conditioning
+    (``a_i = A_i T_last^n``).
+    """
+    times = np.asarray(times, dtype=float)
+    if times.ndim != 1 or times.size < 2 or times[0] != 0.0 or np.any(np.diff(times) <= 0):
+        raise ParameterError(f"times must be increasing from 0, got {times!r}")
+    if not 2 <= order <= 4:
+        raise ParameterError(f"order must be 2, 3 or 4, got {order!r}")
+    distance = float(check_positive("distance", abs(float(distance)))) * math.copysign(
+        1.0, float(distance)
+    )
+    modes = [_check_mode(m) for m in modes]
+    t_end = times[-1]
+    tau = times / t_end  # heights scale as a_i = A_i t_end^n
+    rows = [tau**k for k in range(order)]
+    rhs = [0.0] * order
+    rows.append((-1) ** order * tau**order / math.factorial(order))
+    rhs.append(distance)  # a_i tau_i^n = A_i T_i^n
+    for mode in modes:
+        f = np.exp(-mode.poles[0] * t_end * tau)
+        rows += [f.real, f.imag]
+        rhs += [0.0, 0.0]
+    matrix, target = np.array(rows), np.array(rhs)
+    solution, *_ = np.linalg.lstsq(matrix, target, rcond=None)
+    misfit = np.abs(matrix @ solution - target).max()
+    if misfit > 1e-9 * abs(target).max():
+        raise ParameterError(
+            f"no step heights at {times.size} instants cancel {len(modes)} mode(s) "
+            f"rest to rest (misfit {misfit:.3g}); give more switching instants"
+        )
+    return StepDecomposition(order, solution / t_end**order, times)
+
+
+def solve_jerk_switching(
+    distance: float,
+    mode: FlexibleMode,
+    *,
+    a_max: float,
+    v_max: float | None = None,
+    max_multiple: int = 4,
+) -> Law:
+    """The fastest time-optimal double S whose switching cancels an undamped mode.
+
+    Parameters
+    ----------
+    distance : float
+        Signed distance (m).
+    mode : FlexibleMode
+        An undamped mode (``zeta = 0``); for a damped one equal steps cannot
+        cancel it: use :func:`solve_amplitudes` or :func:`tuned_jerk_limited`.
+    a_max : float
+        Acceleration limit (m/s^2).
+    v_max : float, optional
+        Velocity limit (m/s).
+    max_multiple : int
+        Largest multiple ``m`` of ``T_n`` a width may take.
+
+    Returns
+    -------
+    Law
+        ``jerk_limited(distance, a_max=a_max, j_max=J, v_max=v_max)`` for the jerk
+        limit ``J`` found, which is recorded in its limits.
+
+    Notes
+    -----
+    For ``zeta = 0`` the residual of the cascade is ``D prod |sinc(omega w_k / 2)|``
+    (NOTES.md): it vanishes when one width ``w_k(J)`` equals ``m T_n``. Each
+    equation is bracketed on a logarithmic grid of ``J`` and solved with Brent's
+    method; the solution of least move time is returned. Where ``a_max`` is
+    reached this finds eq. 23, ``T_j = a_max / J = T_n``, unless another width
+    hits a multiple of ``T_n`` at a larger jerk.
+    """
+    from scipy.optimize import brentq
+
+    from .planning import plan_jerk_limited
+
+    mode = _check_mode(mode)
+    if mode.zeta != 0.0:
+        raise ParameterError(
+            f"mode damping_ratio must be 0 for equal jerk steps to cancel it, got {mode.zeta!r}"
+        )
+    a_max = check_positive("a_max", a_max)
+    period = mode.period
+    base = a_max / period
+    grid = base * np.logspace(-6, 6, 2401)
+    widths = plan_jerk_limited(distance, a_max=a_max, j_max=grid, v_max=v_max).widths
+    best: tuple[float, float] | None = None
+    for k in range(3):
+        for m in range(1, max_multiple + 1):
+            g = widths[:, k] - m * period
+            for i in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) <= 0):
+                def f(log_j: float, k: int = k, m: int = m) -> float:
+                    plan = plan_jerk_limited(distance, a_max=a_max, j_max=math.exp(log_j),
+                                             v_max=v_max)
+                    return float(plan.widths[k]) - m * period
+
+                lo, hi = math.log(grid[i]), math.log(grid[i + 1])
+                f_lo, f_hi = f(lo), f(hi)
+                if f_lo == 0.0 or f_hi == 0.0:
+                    root = lo if f_lo == 0.0 else hi
+                elif f_lo * f_hi < 0.0:
+                    root = brentq(f, lo, hi, xtol=1e-15, rtol=1e-15)
+                else:
+                    continue
+                j = math.exp(root)
+                duration = float(plan_jerk_limited(distance, a_max=a_max, j_max=j,
+                                                   v_max=v_max).duration)
+                if best is None or duration < best[0]:
+                    best = (duration, j)
+    if best is None:
+        raise ParameterError(
+            f"no jerk limit makes a width of this move a multiple of T_n = {period:.6g} s "
+            f"(up to {max_multiple} T_n)"
+        )
+    return jerk_limited(distance, a_max=a_max, j_max=best[1], v_max=v_max)
 
 
 # --------------------------------------------------------------------------- tuned laws
