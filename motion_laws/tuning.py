@@ -247,7 +247,8 @@ def law_from_steps(
     scale = float(np.abs(amplitudes).max(initial=0.0))
     if abs(amplitudes.sum()) > 1e-9 * scale:
         raise ParameterError(
-            f"step heights must sum to 0 for a move that ends at rest, got {amplitudes.sum()!r}"
+            "step heights must sum to 0 for a move that ends at rest, "
+            f"got {float(amplitudes.sum())!r}"
         )
     values = np.cumsum(amplitudes)[:-1]
     segments = [
