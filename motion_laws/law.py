@@ -11,12 +11,21 @@ Every derivative is evaluated segment-locally, so nothing cancels between
 segments however long the move or short the step. Before ``0`` the law is at
 rest at ``0``; from ``T_f`` on it holds its final state (position ``D``, all
 derivatives zero), as Ruckig's ``at_time`` does.
+
+Each segment keeps its exact duration (``durations``); the breakpoints are
+their running sums, rounded down where needed so that the local time
+``t - breaks[i]`` of an instant inside segment ``i`` never exceeds
+``durations[i]``. A short segment deep into a long move (a jerk step of a
+microsecond after a cruise of an hour) is thus never evaluated past its end,
+where its polynomial would overshoot the limits.
 """
 
 from __future__ import annotations
 
+import cmath
+import functools
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from types import MappingProxyType
@@ -32,6 +41,17 @@ __all__ = ["DERIVATIVE_NAMES", "Law", "Peaks", "Segment"]
 DERIVATIVE_NAMES = ("position", "velocity", "acceleration", "jerk", "snap")
 
 MAX_ORDER = len(DERIVATIVE_NAMES) - 1
+
+#: Instants evaluated per pass: the arrays of one pass stay in the cache.
+_CHUNK = 32768
+
+_FACTORIAL = tuple(float(math.factorial(n)) for n in range(32))
+#: ``_PERM_COLUMNS[k][p] = p! / (p - k)!``: the factor of ``u^p`` in the ``k``-th derivative.
+_PERM_COLUMNS = tuple(tuple(float(math.perm(p, k)) for p in range(32)) for k in range(32))
+#: ``_INTEGRATION_FACTORS[top][r] = r! / (top + r)!``: ``u^r`` integrated ``top`` times.
+_INTEGRATION_FACTORS = tuple(
+    tuple(_FACTORIAL[r] / _FACTORIAL[top + r] for r in range(32 - top)) for top in range(16)
+)
 
 
 @dataclass(frozen=True)
@@ -70,11 +90,19 @@ class Segment:
 
     The derivative of order ``top`` is ``poly(u) + hc cos(W u) + hs sin(W u)``
     on ``0 <= u < duration``, with ``poly`` in ascending powers of ``u``.
+
+    ``start`` optionally maps orders below ``top`` to the exact values of those
+    derivatives at ``u = 0``; the other derivatives carry over from the end of
+    the previous segment. A generator that knows a value exactly (a plateau, a
+    zero) gives it: a value carried by integration keeps a rounding residue
+    that a long segment would amplify (a residual acceleration of 1e-14 m/s^2
+    over a cruise of 1e5 s moves the axis by 50 m).
     """
 
     duration: float
     poly: Sequence[float]
     harmonic: tuple[float, float, float] | None = None
+    start: Mapping[int, float] | None = None
 
 
 def _check_order(order: int) -> int:
@@ -85,26 +113,140 @@ def _check_order(order: int) -> int:
     return int(order)
 
 
-def _integrate_once(
-    poly: list[float], harmonic: tuple[float, float, float] | None, start: float
-) -> tuple[list[float], tuple[float, float, float] | None]:
-    """Antiderivative of ``poly + harmonic`` that equals ``start`` at ``u = 0``."""
-    if harmonic is None:
-        return [start] + [c / (k + 1) for k, c in enumerate(poly)], None
-    w, hc, hs = harmonic
-    # int(hc cos + hs sin) = (-hs/w) cos + (hc/w) sin
-    new = (w, -hs / w, hc / w)
-    return [start - new[1]] + [c / (k + 1) for k, c in enumerate(poly)], new
+def _breaks(durations: Sequence[float]) -> list[float]:
+    """Running sums of ``durations``, each rounded so that ``b[i+1] - b[i] <= durations[i]``."""
+    breaks = [0.0]
+    b = 0.0
+    for h in durations:
+        nb = b + h
+        while nb - b > h:
+            nb = math.nextafter(nb, -math.inf)
+        breaks.append(nb)
+        b = nb
+    return breaks
 
 
-def _value(poly: Sequence[float], harmonic: tuple[float, float, float] | None, u: float) -> float:
-    value = 0.0
-    for c in reversed(poly):
-        value = value * u + c
-    if harmonic is not None:
-        w, hc, hs = harmonic
-        value += hc * math.cos(w * u) + hs * math.sin(w * u)
-    return value
+@functools.cache
+def _taylor_step(top: int, n: int) -> Callable[[Sequence[float], float], list[float]]:
+    """``[x^(k)(h) for k < top]`` for ``x(u) = sum_p q[p] u^p`` with ``n`` coefficients.
+
+    Horner's scheme on each derivative, ``value = value * h + q[p] p!/(p-k)!`` from
+    the highest power down, written out once per shape as straight-line Python:
+    the same operations as the loop, without its interpretation cost at every segment.
+    """
+    orders = []
+    for k in range(top):
+        expression = f"q[{n - 1}] * {_PERM_COLUMNS[k][n - 1]!r}"
+        for p in range(n - 2, k - 1, -1):
+            expression = f"({expression}) * h + q[{p}] * {_PERM_COLUMNS[k][p]!r}"
+        orders.append(expression)
+    return eval(f"lambda q, h: [{', '.join(orders)}]")  # built from numbers only
+
+
+def _integrate(
+    top: int,
+    durations: Sequence[float],
+    polys: Sequence[Sequence[float]],
+    harmonics: Sequence[tuple[float, float, float] | None],
+    starts: Sequence[Mapping[int, float] | None],
+) -> tuple[list[float], list[list[float]], list[tuple[float, float, float] | None], float]:
+    """Integrate the order-``top`` derivative ``top`` times from rest, segment by segment.
+
+    Returns the kept (positive) durations, each segment's position coefficients
+    (ascending powers of the local time ``u``), its position harmonic term
+    ``(W, hc, hs)`` or ``None``, and the end position.
+
+    Notes
+    -----
+    With the state ``s_k`` (derivative of order ``k < top``) at the segment's
+    start and ``d^top x/du^top = sum_r p_r u^r + Re((hc - i hs) e^{iWu})``, the
+    position is ``sum_k s'_k u^k/k! + sum_r p_r r!/(top+r)! u^(top+r) +
+    Re(Z e^{iWu})`` with ``Z = (hc - i hs)/(iW)^top`` and ``s'_k = s_k -
+    Re(Z (iW)^k)``. The state at the segment's end is one exact Taylor step (as
+    Ruckig integrates its jerk phases), so every segment's polynomial is local.
+    """
+    fact = _FACTORIAL
+    ratios = _INTEGRATION_FACTORS[top]
+    state = [0.0] * top
+    kept: list[float] = []
+    positions: list[list[float]] = []
+    position_harmonics: list[tuple[float, float, float] | None] = []
+    for h, poly, harm, start in zip(durations, polys, harmonics, starts, strict=True):
+        if start:
+            for k, value in start.items():
+                state[k] = value
+        if not h > 0.0:
+            continue
+        q = [s / f for s, f in zip(state, fact, strict=False)]
+        q += [c * f for c, f in zip(poly, ratios, strict=False)]
+        pharm = None
+        if harm is not None:
+            w, hc, hs = harm
+            iw = 1j * w
+            z = complex(hc, -hs) / iw**top
+            for k in range(top):
+                q[k] -= (z * iw**k).real / fact[k]
+            pharm = (w, z.real, -z.imag)
+        end = _taylor_step(top, len(q))(q, h)
+        if pharm is not None:
+            rot = cmath.exp(iw * h)
+            end = [value + (z * iw**k * rot).real for k, value in enumerate(end)]
+        state = end
+        kept.append(h)
+        positions.append(q)
+        position_harmonics.append(pharm)
+    return kept, positions, position_harmonics, (state[0] if top else 0.0)
+
+
+def _evaluate_chunk(
+    out: np.ndarray,
+    orders: Sequence[int],
+    rows: list,
+    terms: Sequence | None,
+    u: np.ndarray,
+    passes: int,
+    work: np.ndarray,
+    scratch: np.ndarray,
+) -> None:
+    """Derivatives ``orders`` of one local expression at local times ``u``, into ``out``.
+
+    ``rows`` are the position coefficients in ascending powers and ``terms`` the
+    harmonic ``(W, hc, hs)``, each a number (one segment) or an array like ``u`` (each
+    instant's own segment). One pass of synthetic division by ``(x - u)`` per order
+    turns the coefficients into the Taylor coefficients ``x^(r)(u) / r!`` (row ``r``);
+    ``work`` (rows x instants) receives them.
+    """
+    k = len(rows)
+    for r in range(passes):
+        for p in range(k - 2, r - 1, -1):
+            np.multiply(rows[p + 1], u, out=scratch)
+            rows[p] = np.add(rows[p], scratch, out=work[p])
+    for row, order in enumerate(orders):
+        if order >= k:
+            out[row] = 0.0
+        else:
+            np.multiply(rows[order], _FACTORIAL[order], out=out[row])
+    if terms is None:
+        return
+    w, hc, hs = terms
+    theta = np.multiply(w, u, out=scratch)
+    cos_wu = np.cos(theta)
+    sin_wu = np.sin(theta, out=theta)
+    # d^r/du^r [hc cos(Wu) + hs sin(Wu)] = W^r (value, slope, -value, -slope)[r % 4]
+    value = hc * cos_wu + hs * sin_wu
+    slope = hs * cos_wu - hc * sin_wu
+    power, reached = 1.0, 0
+    for row, order in sorted(enumerate(orders), key=lambda item: item[1]):
+        while reached < order:
+            power = power * w
+            reached += 1
+        term = value if order % 2 == 0 else slope
+        if order:
+            term = term * power
+        if order % 4 >= 2:
+            out[row] -= term
+        else:
+            out[row] += term
 
 
 @dataclass(frozen=True, eq=False)
@@ -127,6 +269,9 @@ class Law:
     harmonic : ndarray, shape (3, m), optional
         Per segment ``(W, hc, hs)`` (rad/s, m, m): the position term
         ``hc cos(W u) + hs sin(W u)``; ``None`` for a purely polynomial law.
+    durations : ndarray, shape (m,), optional
+        Exact segment durations (s); by default ``diff(breaks)``. The
+        generators give them, and ``breaks[i + 1] - breaks[i] <= durations[i]``.
 
     Notes
     -----
@@ -142,6 +287,7 @@ class Law:
     distance: float
     limits: Mapping[str, float] = field(default_factory=dict)
     harmonic: np.ndarray | None = None
+    durations: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         breaks = np.array(self.breaks, dtype=float)
@@ -150,25 +296,60 @@ class Law:
             raise ParameterError("breaks must be a 1-d array starting at 0")
         if np.any(np.diff(breaks) < 0) or not np.all(np.isfinite(breaks)):
             raise ParameterError("breaks must be finite and non-decreasing")
-        if coeffs.ndim != 2 or coeffs.shape[1] != breaks.size - 1:
-            raise ParameterError(
-                f"coeffs must have shape (k, {breaks.size - 1}), got {coeffs.shape}"
-            )
+        m = breaks.size - 1
+        if coeffs.ndim != 2 or coeffs.shape[1] != m:
+            raise ParameterError(f"coeffs must have shape (k, {m}), got {coeffs.shape}")
         harmonic = self.harmonic
         if harmonic is not None:
             harmonic = np.array(harmonic, dtype=float)
-            if harmonic.shape != (3, breaks.size - 1):
+            if harmonic.shape != (3, m):
+                raise ParameterError(f"harmonic must have shape (3, {m}), got {harmonic.shape}")
+        if self.durations is None:
+            durations = np.diff(breaks)
+        else:
+            durations = np.array(self.durations, dtype=float)
+            if durations.shape != (m,) or not np.all(np.isfinite(durations) & (durations >= 0)):
                 raise ParameterError(
-                    f"harmonic must have shape (3, {breaks.size - 1}), got {harmonic.shape}"
+                    f"durations must be {m} finite numbers >= 0, got {self.durations!r}"
                 )
-            harmonic.setflags(write=False)
-        breaks.setflags(write=False)
-        coeffs.setflags(write=False)
-        object.__setattr__(self, "breaks", breaks)
-        object.__setattr__(self, "coeffs", coeffs)
-        object.__setattr__(self, "harmonic", harmonic)
-        object.__setattr__(self, "distance", float(self.distance))
-        object.__setattr__(self, "limits", MappingProxyType(dict(self.limits)))
+        self._set(breaks, coeffs, self.distance, self.limits, harmonic, durations)
+
+    def _set(
+        self,
+        breaks: np.ndarray,
+        coeffs: np.ndarray,
+        distance: float,
+        limits: Mapping[str, float],
+        harmonic: np.ndarray | None,
+        durations: np.ndarray,
+    ) -> None:
+        for array in (breaks, coeffs, harmonic, durations):
+            if array is not None:
+                array.setflags(write=False)
+        set_field = object.__setattr__
+        set_field(self, "breaks", breaks)
+        set_field(self, "coeffs", coeffs)
+        set_field(self, "distance", float(distance))
+        set_field(self, "limits", MappingProxyType(dict(limits)))
+        set_field(self, "harmonic", harmonic)
+        set_field(self, "durations", durations)
+
+    @classmethod
+    def _trusted(
+        cls,
+        name: str,
+        breaks: np.ndarray,
+        coeffs: np.ndarray,
+        distance: float,
+        limits: Mapping[str, float],
+        harmonic: np.ndarray | None,
+        durations: np.ndarray,
+    ) -> Law:
+        """Construct from arrays already known to be valid (the generators' path)."""
+        law = object.__new__(cls)
+        object.__setattr__(law, "name", name)
+        law._set(breaks, coeffs, distance, limits, harmonic, durations)
+        return law
 
     # ------------------------------------------------------------------ building
     @classmethod
@@ -188,7 +369,8 @@ class Law:
         name : str
             Law name.
         segments : sequence of Segment
-            The derivative of order ``top`` (1..4), segment by segment.
+            The derivative of order ``top`` (1..4), segment by segment. Segments
+            of zero duration are dropped (their ``start`` values still apply).
         top : int
             Order of the derivative the segments describe.
         distance : float
@@ -203,35 +385,51 @@ class Law:
         with exact Taylor steps (as Ruckig integrates its jerk phases), so every
         segment's polynomial is local.
         """
-        top = _check_order(top)
-        segments = [s for s in segments if s.duration > 0.0]
-        if not segments:
-            return cls(name, np.zeros(1), np.zeros((1, 0)), 0.0, limits)
-        state = [0.0] * top  # position, velocity, ... up to order top - 1
-        has_harmonic = any(s.harmonic is not None for s in segments)
-        polys: list[list[float]] = []
-        harmonics: list[tuple[float, float, float]] = []
-        for seg in segments:
-            poly = [float(c) for c in seg.poly]
-            harm = seg.harmonic
-            integrated = [(poly, harm)]
-            for k in range(top - 1, -1, -1):
-                poly, harm = _integrate_once(poly, harm, state[k])
-                integrated.append((poly, harm))
-            # integrated[-1] is the position; integrated[top - k] the order-k derivative
-            state = [_value(*integrated[top - k], seg.duration) for k in range(top)]
-            polys.append(poly)
-            harmonics.append(harm if harm is not None else (0.0, 0.0, 0.0))
-        end = state[0]
+        return cls._from_pieces(
+            name,
+            _check_order(top),
+            [float(s.duration) for s in segments],
+            [[float(c) for c in s.poly] for s in segments],
+            [s.harmonic for s in segments],
+            [s.start for s in segments],
+            distance=distance,
+            limits=limits,
+        )
+
+    @classmethod
+    def _from_pieces(
+        cls,
+        name: str,
+        top: int,
+        durations: Sequence[float],
+        polys: Sequence[Sequence[float]],
+        harmonics: Sequence[tuple[float, float, float] | None],
+        starts: Sequence[Mapping[int, float] | None],
+        *,
+        distance: float,
+        limits: Mapping[str, float],
+    ) -> Law:
+        """:meth:`from_segments` on parallel lists (durations, polys, harmonics, starts)."""
+        kept, positions, position_harmonics, end = _integrate(
+            top, durations, polys, harmonics, starts
+        )
+        if not kept:
+            return cls._trusted(
+                name, np.zeros(1), np.zeros((1, 0)), 0.0, limits, None, np.zeros(0)
+            )
         if not math.isclose(end, distance, rel_tol=1e-9, abs_tol=1e-300):
             raise AssertionError(f"{name}: integrated end {end!r} != distance {distance!r}")
-        degree = max(len(p) for p in polys)
-        coeffs = np.zeros((degree, len(polys)))
-        for i, p in enumerate(polys):
-            coeffs[degree - len(p) :, i] = p[::-1]
-        breaks = np.concatenate([[0.0], np.cumsum([s.duration for s in segments])])
-        harmonic = np.array(harmonics).T if has_harmonic else None
-        return cls(name, breaks, coeffs, distance, limits, harmonic)
+        degree = max(map(len, positions))
+        if min(map(len, positions)) < degree:
+            positions = [q + [0.0] * (degree - len(q)) for q in positions]
+        coeffs = np.array(positions)[:, ::-1].T.copy()  # highest power first
+        harmonic = None
+        if position_harmonics.count(None) < len(position_harmonics):
+            harmonic = np.array(
+                [h if h is not None else (0.0, 0.0, 0.0) for h in position_harmonics]
+            ).T.copy()
+        breaks = np.array(_breaks(kept))
+        return cls._trusted(name, breaks, coeffs, distance, limits, harmonic, np.array(kept))
 
     # ------------------------------------------------------------------ properties
     @property
@@ -247,6 +445,27 @@ class Law:
     def final_state(self, order: int) -> float:
         """Value held from ``T_f`` on by the derivative of ``order``."""
         return self.distance if order == 0 else 0.0
+
+    @cached_property
+    def _tables(self) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """Evaluation tables with a rest column before 0 and a final-state column.
+
+        Column ``searchsorted(breaks, t, "right")`` holds the expression valid at
+        ``t``: column 0 is the rest before 0 (all zero), column ``i + 1`` segment
+        ``i``, column ``m + 1`` the constant final position from ``T_f`` on.
+        Returns the local-time origins, the position coefficients in ascending
+        powers (row ``p`` multiplies ``u^p``) and the harmonic terms (or ``None``).
+        """
+        m = self.n_segments
+        origins = np.concatenate([[0.0], self.breaks])
+        coeffs = np.zeros((self.coeffs.shape[0], m + 2))
+        coeffs[:, 1 : m + 1] = self.coeffs[::-1]
+        coeffs[0, m + 1] = self.distance
+        harmonic = None
+        if self.harmonic is not None:
+            harmonic = np.zeros((3, m + 2))
+            harmonic[:, 1 : m + 1] = self.harmonic
+        return origins, coeffs, harmonic
 
     # ------------------------------------------------------------------ evaluation
     def evaluate(self, t: object, order: int = 0) -> np.ndarray:
@@ -272,45 +491,69 @@ class Law:
     def evaluate_orders(self, t: object, orders: Sequence[int] = (0, 1, 2, 3, 4)) -> np.ndarray:
         """Several derivatives at once, sharing the segment search.
 
-        Returns an array of shape ``(len(orders),) + shape(t)``.
+        Parameters
+        ----------
+        t : array_like
+            Instants (s), any shape; finite.
+        orders : sequence of int
+            Derivative orders (0..4), as in :meth:`evaluate`.
+
+        Returns
+        -------
+        ndarray
+            Shape ``(len(orders),) + shape(t)``.
+
+        Notes
+        -----
+        The instants are taken in cache-sized chunks. Sorted instants (a sampling
+        grid) are split into runs, one per segment, evaluated with that segment's
+        coefficients; other instants gather their own segment's coefficients. Either
+        way, one pass of synthetic division by ``(x - u)`` per order turns the
+        coefficients into the Taylor coefficients ``x^(r)(u) / r!`` at the local
+        time ``u``: the same operations, hence the same result, on both paths.
         """
         orders = [_check_order(o) for o in orders]
         t = np.asarray(t, dtype=float)
-        if not np.all(np.isfinite(t)):
+        if not np.isfinite(t).all():
             check_finite("t", t)
-        out = np.empty((len(orders), *t.shape))
-        m = self.n_segments
-        if m == 0:
-            for i, order in enumerate(orders):
-                out[i] = self.final_state(order)
-            return out
-        tc = np.clip(t, 0.0, self.duration)
-        idx = np.clip(np.searchsorted(self.breaks, tc, side="right") - 1, 0, m - 1)
-        u = tc - self.breaks[idx]
-        gathered = self.coeffs[:, idx]  # (k, ...) coefficients of each instant's segment
-        k = gathered.shape[0]
-        after = t >= self.duration
-        before = t < 0.0
-        if self.harmonic is not None:
-            w = self.harmonic[0, idx]
-            hc = self.harmonic[1, idx]
-            hs = self.harmonic[2, idx]
-            cos_wu = np.cos(w * u)
-            sin_wu = np.sin(w * u)
-        for row, order in enumerate(orders):
-            # Horner on the order-th derivative: power p contributes p!/(p-order)!
-            value = np.zeros(t.shape)
-            for i in range(k - order):
-                p = k - 1 - i
-                value = value * u + gathered[i] * math.perm(p, order)
-            if self.harmonic is not None:
-                # d^n/du^n [hc cos + hs sin] = w^n [hc cos(wu + n pi/2) + hs sin(wu + n pi/2)]
-                c, s = [(cos_wu, sin_wu), (-sin_wu, cos_wu), (-cos_wu, -sin_wu), (sin_wu, -cos_wu)][
-                    order % 4
-                ]
-                value = value + w**order * (hc * c + hs * s)
-            out[row] = np.where(after, self.final_state(order), np.where(before, 0.0, value))
-        return out
+        shape = t.shape
+        flat = t.reshape(-1)
+        n = flat.size
+        out = np.empty((len(orders), n))
+        if not orders or not n:
+            return out.reshape((len(orders), *shape))
+        origins, table, harmonic = self._tables
+        k, columns = table.shape
+        passes = min(max(orders), k - 1) + 1
+        size = min(n, _CHUNK)
+        work = np.empty((k, size))
+        scratch = np.empty(size)
+        # chunks small enough for the cache: the work is a few dozen passes over them
+        if n >= 256 * columns and bool((flat[1:] >= flat[:-1]).all()):
+            # sorted instants: each column's run of instants with its coefficients as numbers
+            edges = [0, *np.searchsorted(flat, self.breaks, side="left").tolist(), n]
+            local = np.empty(size)
+            for column in range(columns):
+                rows = table[:, column].tolist()
+                terms = None if harmonic is None else harmonic[:, column].tolist()
+                for begin in range(edges[column], edges[column + 1], size):
+                    end = min(begin + size, edges[column + 1])
+                    u = np.subtract(flat[begin:end], origins[column], out=local[: end - begin])
+                    _evaluate_chunk(out[:, begin:end], orders, list(rows), terms, u, passes,
+                                    work[:, : end - begin], scratch[: end - begin])
+            return out.reshape((len(orders), *shape))
+        for begin in range(0, n, size):
+            end = min(begin + size, n)
+            chunk = flat[begin:end]
+            idx = np.searchsorted(self.breaks, chunk, side="right")
+            u = origins.take(idx, mode="clip")
+            np.subtract(chunk, u, out=u)
+            rows = work[:, : end - begin]
+            np.take(table, idx, axis=1, out=rows, mode="clip")
+            terms = None if harmonic is None else harmonic.take(idx, axis=1, mode="clip")
+            _evaluate_chunk(out[:, begin:end], orders, list(rows), terms, u, passes, rows,
+                            scratch[: end - begin])
+        return out.reshape((len(orders), *shape))
 
     def sample(self, dt: float | None = None, *, timepts: object = None) -> pd.DataFrame:
         """Sample the law on a uniform grid of step ``dt`` or at given ``timepts``.
@@ -329,7 +572,10 @@ class Law:
             ``acceleration`` (m/s^2), ``jerk`` (m/s^3), ``snap`` (m/s^4).
         """
         if (dt is None) == (timepts is None):
-            raise ParameterError("give exactly one of dt or timepts")
+            given = "None" if timepts is None else "given"
+            raise ParameterError(
+                f"give exactly one of dt or timepts, got dt={dt!r} and timepts={given}"
+            )
         if timepts is None:
             dt = check_positive("dt", dt)
             n = math.floor(self.duration / dt + 1e-9)
@@ -338,7 +584,7 @@ class Law:
                 timepts = np.append(timepts, self.duration)
         timepts = np.asarray(check_finite("timepts", timepts), dtype=float).ravel()
         values = self.evaluate_orders(timepts)
-        return pd.DataFrame({"time": timepts, **dict(zip(DERIVATIVE_NAMES, values))})
+        return pd.DataFrame({"time": timepts, **dict(zip(DERIVATIVE_NAMES, values, strict=True))})
 
     # ------------------------------------------------------------------ transforms
     def scaled(self, *, duration: float) -> Law:
@@ -351,7 +597,10 @@ class Law:
         """
         duration = check_positive("duration", duration)
         if self.n_segments == 0:
-            raise ParameterError("a law of zero distance cannot be scaled to a duration")
+            raise ParameterError(
+                f"a law of zero distance (distance={self.distance!r}) cannot be scaled to "
+                f"duration={duration!r}"
+            )
         k = duration / self.duration
         powers = np.arange(self.coeffs.shape[0] - 1, -1, -1)[:, None]
         coeffs = self.coeffs / k**powers
@@ -359,12 +608,16 @@ class Law:
         if self.harmonic is not None:
             harmonic = self.harmonic.copy()
             harmonic[0] /= k
-        return Law(self.name, self.breaks * k, coeffs, self.distance, {"duration": duration}, harmonic)
+        durations = self.durations * k
+        breaks = np.array(_breaks(durations.tolist()))
+        return Law._trusted(
+            self.name, breaks, coeffs, self.distance, {"duration": duration}, harmonic, durations
+        )
 
     # ------------------------------------------------------------------ peaks
     def _segment_extremum(self, i: int, order: int) -> float:
         """Max of ``|derivative order|`` over segment ``i`` (closed interval)."""
-        h = self.breaks[i + 1] - self.breaks[i]
+        h = float(self.durations[i])
         k = self.coeffs.shape[0]
         poly = np.array(
             [self.coeffs[j, i] * math.perm(k - 1 - j, order) for j in range(k - order)]
@@ -373,28 +626,37 @@ class Law:
             self.harmonic[1, i] != 0.0 or self.harmonic[2, i] != 0.0
         )
         if not harmonic:
+            if poly.size == 0:
+                return 0.0
             candidates = [0.0, h]
             if poly.size > 2:
                 deriv = np.polyder(poly)
                 roots = np.roots(deriv)
-                candidates += [r.real for r in roots if abs(r.imag) <= 1e-9 * max(h, 1) and 0 < r.real < h]
+                candidates += [
+                    r.real for r in roots if abs(r.imag) <= 1e-9 * max(h, 1) and 0 < r.real < h
+                ]
             return float(np.max(np.abs(np.polyval(poly, np.array(candidates)))))
         # Harmonic: dense scan, then a bounded refinement around each local maximum.
         from scipy.optimize import minimize_scalar
 
-        w = self.harmonic[0, i]
-        n = max(65, int(8 * w * h / (2 * math.pi)) * 8 + 1)
-        u = np.linspace(0.0, h, n)
-        base = self.breaks[i]
+        w, hc, hs = self.harmonic[:, i]
+        shift = order * math.pi / 2
 
         def f(x: np.ndarray) -> np.ndarray:
-            return np.abs(self.evaluate(np.minimum(base + x, np.nextafter(self.breaks[i + 1], 0)), order))
+            x = np.asarray(x, dtype=float)
+            value = np.zeros(x.shape)
+            for c in poly:
+                value = value * x + c
+            phase = w * x + shift
+            return np.abs(value + w**order * (hc * np.cos(phase) + hs * np.sin(phase)))
 
+        n = max(65, int(8 * w * h / (2 * math.pi)) * 8 + 1)
+        u = np.linspace(0.0, h, n)
         vals = f(u)
         best = float(vals.max())
         for j in np.flatnonzero((vals[1:-1] >= vals[:-2]) & (vals[1:-1] >= vals[2:])) + 1:
             res = minimize_scalar(
-                lambda x: -float(f(np.array(x))), bounds=(u[j - 1], u[j + 1]), method="bounded",
+                lambda x: -float(f(x)), bounds=(u[j - 1], u[j + 1]), method="bounded",
                 options={"xatol": 1e-12 * h},
             )
             best = max(best, -float(res.fun))
@@ -404,21 +666,23 @@ class Law:
         """Largest jump of the derivative ``order`` at the breakpoints (ends included)."""
         if self.n_segments == 0:
             return 0.0
-        # left limits: each segment's own expression at its end
+        # left limits: each segment's own expression at the end of its exact duration
         k = self.coeffs.shape[0]
-        h = np.diff(self.breaks)
+        h = self.durations
         left = np.zeros(self.n_segments)
         for j in range(k - order):
             left = left * h + self.coeffs[j] * math.perm(k - 1 - j, order)
+        right = np.zeros(self.n_segments)
+        if order < k:
+            right = self.coeffs[k - 1 - order] * math.factorial(order)
         if self.harmonic is not None:
             w, hc, hs = self.harmonic
-            ph = w * h + order * math.pi / 2
-            left = left + w**order * (hc * np.cos(ph) + hs * np.sin(ph))
-        right = self.evaluate_orders(self.breaks[:-1], (order,))[0]
+            ph = order * math.pi / 2
+            left = left + w**order * (hc * np.cos(w * h + ph) + hs * np.sin(w * h + ph))
+            right = right + w**order * (hc * math.cos(ph) + hs * math.sin(ph))
         before = np.concatenate([[0.0], left])
         after = np.concatenate([right, [self.final_state(order)]])
         return float(np.max(np.abs(after - before)))
-
     @cached_property
     def peaks(self) -> Peaks:
         """Peak ``|v|, |a|, |j|, |s|`` over the move (``inf`` for a Dirac impulse)."""

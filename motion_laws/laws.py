@@ -22,16 +22,29 @@ To build a law for a prescribed duration keeping its shape, use
 
 from __future__ import annotations
 
+import functools
 import math
+import sys
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import pandas as pd
-from numpy.polynomial import Polynomial
 
-from ._validation import check_choice, check_finite, check_optional_limit, check_positive
-from .law import Law, Segment
-from .planning import CascadePlan, plan_bang_bang_acceleration, plan_jerk_limited, plan_snap_limited
+from ._validation import (
+    ParameterError,
+    check_choice,
+    check_finite,
+    check_optional_limit,
+    check_positive,
+)
+from .law import Law
+from .planning import (
+    CascadePlan,
+    _plain_scalars,
+    plan_bang_bang_acceleration,
+    plan_jerk_limited,
+    plan_snap_limited,
+)
 
 __all__ = [
     "LAWS",
@@ -50,6 +63,32 @@ __all__ = [
 
 
 # --------------------------------------------------------------------------- bang-bang
+#: Relative size below which a plateau ``w_k - (w_(k+1) + ... + w_n)`` is a rounded tie.
+_TIE = 8 * sys.float_info.epsilon
+
+
+@functools.cache
+def _cascade_structure(n: int) -> tuple[tuple[int, int, int, int], ...]:
+    """The segments of an ``n``-box cascade, in order (see :func:`law_from_plan`).
+
+    One row per subset mask ``M`` but the full one: the index ``i`` of the width whose
+    plateau ``w_i - (w_(i+1) + ... + w_n)`` is the segment's length, the sign of the
+    order-``n`` derivative on it (-1, 0, 1), and the order of the lowest level on its
+    plateau from the segment's start with the sign of that plateau (``0, 0`` if none).
+    """
+    rows = []
+    for mask in range((1 << n) - 1):
+        low = (~mask & (mask + 1)).bit_length() - 1  # lowest zero bit: w_i absent
+        i = n - 1 - low
+        sign = 0 if mask & 1 else (-1 if mask.bit_count() & 1 else 1)
+        if low:
+            above = (mask >> low).bit_count() & 1  # |M ∩ {w_1..w_i}|, w_(i+1) absent
+            rows.append((i, sign, i + 1, -1 if above else 1))
+        else:
+            rows.append((i, sign, 0, 0))
+    return tuple(rows)
+
+
 def law_from_plan(name: str, plan: CascadePlan, limits: Mapping[str, float]) -> Law:
     """The law of one planned move: a step of height ``D`` through the box cascade.
 
@@ -58,49 +97,77 @@ def law_from_plan(name: str, plan: CascadePlan, limits: Mapping[str, float]) -> 
     name : str
         Law name.
     plan : CascadePlan
-        A plan of a single move (scalar distance).
+        A plan of a single move (scalar distance), its widths ordered so that
+        every level reaches its plateau, ``w_k >= w_{k+1} + ... + w_n`` (the
+        planners guarantee it).
     limits : mapping
         Limits recorded on the law.
+
+    Returns
+    -------
+    Law
 
     Notes
     -----
     With widths ``w_1..w_n`` the derivative of order ``n`` is
     ``D / (w_1...w_n) * sum_S (-1)^|S| box_{w_n}(t - sum(S))`` over the subsets
     ``S`` of ``{w_1..w_{n-1}}`` (NOTES.md, eqs. 19-21): piecewise constant, with
-    breakpoints at all subset sums of the widths. The value on each segment is
-    the running count of the boxes started minus those ended (an exact integer
-    times the height), and each segment's length is the signed sum of the
-    widths in which its two end subsets differ, so neither cancels, however
-    many decades separate the widths.
+    breakpoints at all subset sums of the widths. Because of the ordering, the
+    breakpoints come in the order of the subsets read as binary numbers, ``w_1``
+    the most significant bit, and the ramps of each level ``k`` never overlap.
+    After subset ``M`` comes a segment of length ``w_i - (w_{i+1} + ... + w_n)``
+    (``i`` the lowest width absent from ``M``, a difference of widths: nothing
+    cancels however many decades separate them), on which the order-``n``
+    derivative is ``0`` if ``w_n`` is in ``M``, else ``(-1)^|M|`` times
+    ``D / (w_1...w_n)``; and every level ``k >= i`` is then on its plateau,
+    exactly ``(-1)^|M ∩ {w_1..w_{k-1}}| D / (w_1...w_k)`` for ``k = i`` and
+    ``0`` above. Those plateau values are given exactly to the integrator
+    rather than carried, so a long cruise inherits no rounding residue.
     """
     if plan.distance.ndim != 0:
-        raise ValueError("law_from_plan takes the plan of a single move")
-    distance = float(plan.distance)
-    widths = [float(w) for w in plan.widths]
-    if distance == 0.0:
-        return Law.from_segments(name, [], top=plan.order, distance=0.0, limits=limits)
-    n = len(widths)
-    top_bit = 1 << (n - 1)
-
-    def subset_sum(mask: int) -> float:
-        return math.fsum(w for k, w in enumerate(widths) if mask >> k & 1)
-
-    # Every breakpoint is the sum of a subset (bit mask) of the widths: a mask without
-    # the last width starts a box of sign (-1)^|S|, the same mask with it ends that box.
-    subsets = sorted(range(1 << n), key=subset_sum)
-    height = distance / math.prod(widths)
-    segments = []
-    count = 0  # the derivative of order n in units of height: a small exact integer
-    for a, b in zip(subsets[:-1], subsets[1:]):
-        sign = -1 if (a & ~top_bit).bit_count() % 2 else 1
-        count += -sign if a & top_bit else sign
-        # b - a as a signed sum of the widths that differ: no cancellation of large sums
-        length = math.fsum(
-            w if b >> k & 1 else -w for k, w in enumerate(widths) if (a ^ b) >> k & 1
+        raise ParameterError(
+            f"law_from_plan takes the plan of a single move, got distance of shape "
+            f"{plan.distance.shape}"
         )
-        if length > 0.0:
-            segments.append(Segment(length, (height * count,)))
-    return Law.from_segments(name, segments, top=plan.order, distance=distance, limits=limits)
+    distance = float(plan.distance)
+    widths = plan.widths.tolist()
+    n = len(widths)
+    if distance == 0.0:
+        return Law.from_segments(name, [], top=n, distance=0.0, limits=limits)
+    # lengths[i]: the segment that follows a subset whose lowest absent width is w_i
+    lengths = []
+    for i, w in enumerate(widths):
+        if i == n - 1:
+            lengths.append(w)
+            continue
+        length = math.fsum([w, *(-x for x in widths[i + 1 :])])
+        if length < -1e-9 * w:
+            raise ParameterError(
+                f"plan widths must be ordered so that w_k >= w_(k+1) + ... + w_n, got {widths!r}"
+            )
+        # a tie up to the rounding of the planner's closed forms: no plateau at all
+        lengths.append(length if length > _TIE * w else 0.0)
+    heights = []  # D / (w_1 ... w_k), k = 1..n
+    product = 1.0
+    for w in widths:
+        product *= w
+        heights.append(distance / product)
+    top = heights[-1]
+    values = {1: (top,), 0: (0.0,), -1: (-top,)}
+    durations, polys, starts = [], [], []
+    for i, sign, order, order_sign in _cascade_structure(n):
+        durations.append(lengths[i])
+        polys.append(values[sign])
+        if order:
+            start = dict.fromkeys(range(order + 1, n), 0.0)
+            start[order] = heights[order - 1] if order_sign > 0 else -heights[order - 1]
+            starts.append(start)
+        else:
+            starts.append(None)
+    full = len(durations)
+    return Law._from_pieces(
+        name, n, durations, polys, [None] * full, starts, distance=distance, limits=limits
+    )
 
 
 def _limits(**limits: float | None) -> dict[str, float]:
@@ -207,20 +274,26 @@ class _Piece:
     poly: tuple[float, ...]
     harmonic: tuple[float, float, float] | None = None
 
-    def segment(self, lo: float, hi: float, scale: float, period: float) -> Segment:
-        """The piece on ``[lo, hi)`` in physical local time ``u = (s - lo) T``.
+    def local(self, lo: float, hi: float) -> _LocalPiece:
+        """The piece on ``[lo, hi)`` in the local normalised time ``x = s - lo``.
 
-        ``scale = D/T^2`` converts the normalised acceleration, ``period = T``.
+        Returns the normalised duration, the ascending coefficients of
+        ``poly(lo + x)`` (a Taylor shift) and the harmonic term with its phase
+        ``W lo`` folded into the amplitudes.
         """
-        shifted = Polynomial(self.poly)(Polynomial([lo, 1.0 / period])).coef
-        poly = tuple(scale * c for c in shifted)
+        shifted = list(self.poly)
+        for k in range(len(shifted) - 1):
+            for i in range(len(shifted) - 2, k - 1, -1):
+                shifted[i] += lo * shifted[i + 1]
         harmonic = None
         if self.harmonic is not None:
             w, hc, hs = self.harmonic
-            phi = w * lo
-            c, s = math.cos(phi), math.sin(phi)
-            harmonic = (w / period, scale * (hc * c + hs * s), scale * (hs * c - hc * s))
-        return Segment((hi - lo) * period, poly, harmonic)
+            c, s = math.cos(w * lo), math.sin(w * lo)
+            harmonic = (w, hc * c + hs * s, hs * c - hc * s)
+        return hi - lo, tuple(shifted), harmonic
+
+
+_LocalPiece = tuple[float, tuple[float, ...], "tuple[float, float, float] | None"]
 
 
 @dataclass(frozen=True)
@@ -228,11 +301,25 @@ class _Shape:
     """A smooth law's normalised acceleration and its normalised peaks.
 
     ``v_peak = max|v| T / D`` (reached at mid-move) and ``a_peak = max|a| T^2 / D``.
+    ``halves`` holds the pieces cut at mid-move, in local normalised time
+    (:meth:`_Piece.local`), so that a cruise phase can be put between them.
     """
 
     pieces: tuple[_Piece, ...]
     v_peak: float
     a_peak: float
+    halves: tuple[tuple[_LocalPiece, ...], ...] = field(init=False)
+
+    def __post_init__(self) -> None:
+        halves = tuple(
+            tuple(
+                piece.local(max(piece.start, lo), min(piece.end, hi))
+                for piece in self.pieces
+                if min(piece.end, hi) > max(piece.start, lo)
+            )
+            for lo, hi in ((0.0, 0.5), (0.5, 1.0))
+        )
+        object.__setattr__(self, "halves", halves)
 
 
 def _min_snap_a_peak() -> float:
@@ -269,14 +356,19 @@ _SHAPES = {
 
 
 def _smooth_law(name: str, distance: float, a_max: float, v_max: float | None) -> Law:
-    distance = check_finite("distance", distance)
-    a_max = check_positive("a_max", a_max)
-    v_lim = check_optional_limit("v_max", v_max)
+    scalars = _plain_scalars(distance, (a_max,), v_max)
+    if scalars is None:
+        distance = check_finite("distance", distance)
+        a_max = check_positive("a_max", a_max)
+        v_lim = check_optional_limit("v_max", v_max)
+        dist = abs(distance)
+    else:
+        dist, a_max, v_lim = scalars
+        distance = float(distance)
     limits = _limits(a_max=a_max, v_max=v_max)
     if distance == 0.0:
         return Law.from_segments(name, [], top=2, distance=0.0, limits=limits)
     shape = _SHAPES[name]
-    dist = abs(distance)
     sign = math.copysign(1.0, distance)
     period = math.sqrt(shape.a_peak * dist / a_max)
     cruise = 0.0
@@ -287,15 +379,29 @@ def _smooth_law(name: str, distance: float, a_max: float, v_max: float | None) -
         cruise = (dist - shape_distance) / v_lim
         dist = shape_distance
     scale = sign * dist / period**2
-    segments = []
-    for lo_half, hi_half in ((0.0, 0.5), (0.5, 1.0)):
-        for piece in shape.pieces:
-            lo, hi = max(piece.start, lo_half), min(piece.end, hi_half)
-            if hi > lo:
-                segments.append(piece.segment(lo, hi, scale, period))
-        if lo_half == 0.0 and cruise > 0.0:
-            segments.append(Segment(cruise, (0.0,)))
-    return Law.from_segments(name, segments, top=2, distance=distance, limits=limits)
+    inv = 1.0 / period
+    durations, polys, harmonics = [], [], []
+    for half, then_cruise in zip(shape.halves, (cruise > 0.0, False), strict=True):
+        for length, poly, harmonic in half:
+            durations.append(length * period)
+            # poly(lo + u/T): the local coefficient of u^k is scale c_k / T^k
+            factor = scale
+            local = []
+            for c in poly:
+                local.append(factor * c)
+                factor *= inv
+            polys.append(local)
+            if harmonic is not None:
+                harmonic = (harmonic[0] / period, scale * harmonic[1], scale * harmonic[2])
+            harmonics.append(harmonic)
+        if then_cruise:
+            durations.append(cruise)
+            polys.append((0.0,))
+            harmonics.append(None)
+    return Law._from_pieces(
+        name, 2, durations, polys, harmonics, [None] * len(durations),
+        distance=distance, limits=limits,
+    )
 
 
 def _smooth_generator(name: str, equation: str, formula: str) -> Callable[..., Law]:

@@ -16,6 +16,7 @@ thousands of moves are planned in one call.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -69,8 +70,94 @@ def _broadcast(**arrays: np.ndarray | float) -> list[np.ndarray]:
     return list(np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in arrays.values())))
 
 
+# The closed forms below are written once, over a small set of operations, and run
+# either on numpy arrays (any batch) or, for a single move given as plain numbers, on
+# Python floats: the same formula without the cost of numpy on 0-d arrays. Every
+# operation is correctly rounded or the same numpy function on both paths (``np.cbrt``
+# is not libm's ``cbrt``), so a scalar call and the same move inside a batch agree to
+# the last bit.
+class _ArrayOps:
+    where = staticmethod(np.where)
+    minimum = staticmethod(np.minimum)
+    maximum = staticmethod(np.maximum)
+    sqrt = staticmethod(np.sqrt)
+    cbrt = staticmethod(np.cbrt)
+
+
+class _ScalarOps:
+    @staticmethod
+    def where(condition: bool, x: float, y: float) -> float:
+        return x if condition else y
+
+    minimum = staticmethod(min)
+    maximum = staticmethod(max)
+    sqrt = staticmethod(math.sqrt)
+
+    @staticmethod
+    def cbrt(x: float) -> float:
+        return float(np.cbrt(x))
+
+
+_REAL_TYPES = (float, int, np.float64)
+#: The smallest positive double: ``D / max(v, _TINY)`` is ``D / v`` for every moving
+#: ``v > 0`` and 0 for a zero move (``v = 0``), without a select.
+_TINY = 5e-324
+
+
+def _plain_scalars(
+    distance: object, limits: tuple[object, ...], v_max: object
+) -> list[float] | None:
+    """``[|D|, *limits, v_lim]`` as floats for one valid move given as plain numbers.
+
+    ``None`` when any input is an array, of another type, or invalid: the caller then
+    runs the full checks, which raise the documented errors.
+    """
+    if type(distance) not in _REAL_TYPES or not math.isfinite(distance):
+        return None
+    values = [abs(float(distance))]
+    for limit in limits:
+        if type(limit) not in _REAL_TYPES or not 0.0 < limit < math.inf:
+            return None
+        values.append(float(limit))
+    if v_max is None:
+        values.append(math.inf)
+    elif type(v_max) not in _REAL_TYPES or not 0.0 < v_max < math.inf:
+        return None
+    else:
+        values.append(float(v_max))
+    return values
+
+
+def _scalar_plan(distance: float, widths: list[float]) -> CascadePlan:
+    return CascadePlan(distance=np.array(float(distance)), widths=np.array(widths))
+
+
+def _bang_bang_widths(dist, a, v_lim, ops):  # arrays with _ArrayOps, floats with _ScalarOps
+    """Widths ``(D/v, v/a)`` of the time-optimal trapezoid (``dist = |D|``)."""
+    v = ops.minimum(v_lim, ops.sqrt(a * dist))
+    w1 = dist / ops.maximum(v, _TINY)
+    w2 = v / a
+    return [w1, w2]
+
+
+def _jerk_widths(dist, a, j, v_lim, ops):  # arrays with _ArrayOps, floats with _ScalarOps
+    """Widths ``(D/v, v/a, a/j)`` of the time-optimal double S (``dist = |D|``)."""
+    t_j = a / j
+    v_a = ops.minimum(v_lim, 2.0 * dist / (t_j + ops.sqrt(t_j * t_j + 4.0 * dist / a)))
+    reaches_a = v_a >= a * t_j
+    w_tri = ops.minimum(ops.cbrt(dist / (2.0 * j)), ops.sqrt(v_lim / j))
+    v = ops.where(reaches_a, v_a, j * w_tri * w_tri)
+    w1 = dist / ops.maximum(v, _TINY)
+    w2 = ops.where(reaches_a, v / a, w_tri)
+    w3 = ops.where(reaches_a, t_j, w_tri)
+    return [w1, w2, w3]
+
+
 def plan_bang_bang_acceleration(
-    distance: np.ndarray | float, *, a_max: np.ndarray | float, v_max: np.ndarray | float | None = None
+    distance: np.ndarray | float,
+    *,
+    a_max: np.ndarray | float,
+    v_max: np.ndarray | float | None = None,
 ) -> CascadePlan:
     """Time-optimal trapezoidal-velocity moves (bang-bang of acceleration).
 
@@ -93,16 +180,18 @@ def plan_bang_bang_acceleration(
     The velocity limit is reached when ``|D| >= v_max^2 / a_max``; otherwise the
     velocity profile is a triangle (``w_1 = w_2``). Paper eqs. 7-9.
     """
+    scalars = _plain_scalars(distance, (a_max,), v_max)
+    if scalars is not None:
+        dist, a, v_lim = scalars
+        widths = _bang_bang_widths(dist, a, v_lim, _ScalarOps) if dist > 0 else [0.0, 0.0]
+        return _scalar_plan(distance, widths)
     distance = check_finite("distance", distance)
     a_max = check_positive("a_max", a_max)
     v_max = check_optional_limit("v_max", v_max)
     d, a, v_lim = _broadcast(distance=distance, a_max=a_max, v_max=v_max)
-    dist = np.abs(d)
-    v = np.minimum(v_lim, np.sqrt(a * dist))
     with np.errstate(invalid="ignore", divide="ignore"):
-        w1 = np.where(dist > 0, dist / v, 0.0)
-        w2 = v / a
-    return CascadePlan(distance=d, widths=np.stack([w1, w2], axis=-1))
+        widths = _bang_bang_widths(np.abs(d), a, v_lim, _ArrayOps)
+    return CascadePlan(distance=d, widths=np.stack(widths, axis=-1))
 
 
 def plan_jerk_limited(
@@ -138,22 +227,19 @@ def plan_jerk_limited(
     limit is reached only if ``v >= a_max^2/j_max``; otherwise the acceleration
     is triangular with ``w_2 = w_3 = min((D/2j)^{1/3}, sqrt(v_max/j))``.
     """
+    scalars = _plain_scalars(distance, (a_max, j_max), v_max)
+    if scalars is not None:
+        dist, a, j, v_lim = scalars
+        widths = _jerk_widths(dist, a, j, v_lim, _ScalarOps) if dist > 0 else [0.0, 0.0, 0.0]
+        return _scalar_plan(distance, widths)
     distance = check_finite("distance", distance)
     a_max = check_positive("a_max", a_max)
     j_max = check_positive("j_max", j_max)
     v_max = check_optional_limit("v_max", v_max)
     d, a, j, v_lim = _broadcast(distance=distance, a_max=a_max, j_max=j_max, v_max=v_max)
-    dist = np.abs(d)
-    t_j = a / j
-    v_a = np.minimum(v_lim, 2.0 * dist / (t_j + np.sqrt(t_j * t_j + 4.0 * dist / a)))
-    reaches_a = v_a >= a * t_j
-    w_tri = np.minimum(np.cbrt(dist / (2.0 * j)), np.sqrt(v_lim / j))
-    v = np.where(reaches_a, v_a, j * w_tri * w_tri)
     with np.errstate(invalid="ignore", divide="ignore"):
-        w1 = np.where(dist > 0, dist / v, 0.0)
-        w2 = np.where(reaches_a, v / a, w_tri)
-    w3 = np.where(reaches_a, t_j, w_tri)
-    return CascadePlan(distance=d, widths=np.stack([w1, w2, w3], axis=-1))
+        widths = _jerk_widths(np.abs(d), a, j, v_lim, _ArrayOps)
+    return CascadePlan(distance=d, widths=np.stack(widths, axis=-1))
 
 
 from ._snap import plan_snap_limited  # noqa: E402  (the snap solver lives in its own module)
