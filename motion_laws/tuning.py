@@ -20,6 +20,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from collections.abc import Mapping, Sequence
@@ -141,7 +142,7 @@ def shape(law: Law, shaper: Shaper) -> Law:
     for width in shaper.box_widths:
         segments = _superpose(current, (0.0, width), (1.0 / width, -1.0 / width), 1)
         current = Law.from_segments(name, segments, top=2, distance=law.distance, limits=limits)
-    return Law(name, current.breaks, current.coeffs, current.distance, limits, current.harmonic)
+    return dataclasses.replace(current, name=name, limits=limits)
 
 
 # --------------------------------------------------------------------------- eqs. 19-21
@@ -424,7 +425,7 @@ def _tuned(name: str, base: Law, modes: Sequence[FlexibleMode]) -> Law:
         suffix = "" if len(modes) == 1 else f"_{i + 1}"
         limits[f"frequency{suffix}"] = mode.frequency
         limits[f"damping_ratio{suffix}"] = mode.zeta
-    return Law(name, shaped.breaks, shaped.coeffs, shaped.distance, limits, shaped.harmonic)
+    return dataclasses.replace(shaped, name=name, limits=limits)
 
 
 def tuned_jerk_limited(
