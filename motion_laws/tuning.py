@@ -726,7 +726,9 @@ def recommend(
     pandas.DataFrame
         Sorted by ``time_to_tolerance``: ``candidate`` (name), ``kind``
         (``"plain"``, ``"tuned"``, ``"shaped"``), ``move_time`` (s),
-        ``residual`` (m, worst case), ``settling_time`` (s, after the move, for
+        ``a_peak`` (m/s^2) and ``j_peak`` (m/s^3, ``inf`` where the acceleration
+        jumps, as for impulse shapers on a trapezoid), ``residual`` (m, worst
+        case), ``settling_time`` (s, after the move, for
         the residual envelope ``R exp(-zeta omega t)`` to fall below the
         tolerance; ``inf`` if it never does), ``time_to_tolerance`` (s,
         ``move_time + settling_time``).
@@ -783,6 +785,8 @@ def recommend(
                 "candidate": name,
                 "kind": kind,
                 "move_time": law.duration,
+                "a_peak": law.peaks.acceleration,
+                "j_peak": law.peaks.jerk,
                 "residual": float(residual.max()),
                 "settling_time": settling,
                 "time_to_tolerance": law.duration + settling,

@@ -712,6 +712,8 @@ RECOMMEND_COLUMNS = [
     "candidate",
     "kind",
     "move_time",
+    "a_peak",
+    "j_peak",
     "residual",
     "settling_time",
     "time_to_tolerance",

@@ -136,3 +136,18 @@ def test_solver_docstrings_name_the_equations():
         assert "eq" in f.__doc__
         assert "Parameters" in f.__doc__
     assert math.isfinite(solve_jerk_switching(0.2, BENCH_MODE, a_max=20.0).duration)
+
+
+def test_recommend_reports_the_peaks_an_engineer_checks():
+    mode = ml.FlexibleMode(12.1, 0.05)
+    table = ml.tuning.recommend(0.2, mode, a_max=20.0, v_max=100 / 60, tolerance=1e-5)
+    rows = table.set_index("candidate")
+    assert (rows["a_peak"] <= 20.0 * (1 + 1e-12)).all()
+    # impulse shapers on a trapezoid keep its acceleration steps: infinite jerk
+    assert math.isinf(rows.loc["bang_bang_acceleration*zv", "j_peak"])
+    assert math.isinf(rows.loc["bang_bang_acceleration", "j_peak"])
+    # the moving averages make the acceleration continuous
+    for name in ("tuned_jerk_limited", "tuned_snap_limited", "jerk_limited"):
+        assert math.isfinite(rows.loc[name, "j_peak"])
+    law = ml.tuning.tuned_jerk_limited(0.2, mode, a_max=20.0, v_max=100 / 60)
+    assert rows.loc["tuned_jerk_limited", "j_peak"] == law.peaks.jerk
