@@ -142,8 +142,8 @@ class TwoMassAxis:
         object.__setattr__(self, "damping", check_nonnegative("damping", self.damping))
         if self.zeta_n >= 1.0:
             raise ParameterError(
-                f"damping gives a mode damping ratio zeta_n = {self.zeta_n:.6g}; "
-                "it must be < 1 (underdamped)"
+                f"damping = {self.damping!r} gives a mode damping ratio "
+                f"zeta_n = {self.zeta_n:.6g}; it must be < 1 (underdamped)"
             )
 
     @classmethod
@@ -155,6 +155,8 @@ class TwoMassAxis:
         ``K = m2 (omega_n^2 / (1 + r))``, ``mu = 2 zeta' sqrt(K m2)`` with
         ``zeta' = zeta_n / sqrt(1 + r)`` (eq. 1 inverted).
         """
+        if not isinstance(mode, FlexibleMode):
+            raise ParameterError(f"mode must be a FlexibleMode, got {type(mode).__name__}")
         m_motor = check_positive("m_motor", m_motor)
         m_load = check_positive("m_load", m_load)
         r = m_load / m_motor

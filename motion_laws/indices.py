@@ -72,8 +72,9 @@ def performance_indices(
     if not tau_min < tau_max:
         raise ParameterError(f"tau must be a window (tau_min < tau_max), got {tau!r}")
     zeta = check_in_range("zeta", zeta, 0.0, 1.0)
-    if isinstance(n_tau, bool) or not isinstance(n_tau, int) or n_tau < 2:
+    if isinstance(n_tau, bool) or not isinstance(n_tau, (int, np.integer)) or n_tau < 2:
         raise ParameterError(f"n_tau must be an integer >= 2, got {n_tau!r}")
+    n_tau = int(n_tau)
     laws = bench_laws() if laws is None else dict(laws)
     if REFERENCE not in laws:
         raise ParameterError(f"laws must contain the reference {REFERENCE!r}")

@@ -7,11 +7,12 @@ The tracking error obeys ``eps'' + 2 zeta omega eps' + omega^2 eps = a(t)`` with
   ``lambda = zeta omega - j omega_d`` the complex state
   ``q(t) = int_0^t exp(-lambda (t - s)) a(s) ds`` satisfies ``q' = -lambda q + a``
   and ``eps = Im(q)/omega_d``. On each segment of the law the acceleration is a
-  polynomial plus one harmonic, so ``q`` has a closed form there (a polynomial
-  particular solution expanded in ``1/lambda``, plus ``exp(-lambda u)`` times
-  the start value, plus the harmonic's convolution written with
-  ``expm1(z)/z`` so that resonance needs no special case). Segment by
-  segment, vectorised over many ``omega`` and ``zeta`` at once;
+  polynomial plus one harmonic, so ``q`` has a closed form there (polynomial
+  and harmonic particular solutions plus ``exp(-lambda u)`` times a constant;
+  on segments short against the mode a Taylor series in the local time, and
+  near resonance the harmonic's convolution written with ``expm1(z)/z``, where
+  the closed form would cancel). Segment by segment, vectorised over many
+  ``omega`` and ``zeta`` at once;
 * **simulation** (:func:`simulate`): the law sampled on a uniform grid and
   passed through :func:`control.forced_response`.
 
@@ -27,9 +28,10 @@ Three measures, in metres (``vibration``) or divided by ``|D|``
 ``peak_error``
     ``max_{0 <= t <= T_f} |eps|``: the tracking error a machine shows.
 
-The maxima are found on a grid of at least 16 points per mode period, then
-polished by Newton's method on the exact derivative, so they are exact to
-rounding.
+The maxima are found on a grid of at least 8 points per mode period (and 4
+intervals per segment); every local maximum of the grid that may be the largest
+is then polished by Newton's method on the exact derivative, so they are exact
+to rounding.
 """
 
 from __future__ import annotations
@@ -56,14 +58,31 @@ __all__ = [
 ]
 
 #: Grid points per mode period for :func:`simulate`. ``forced_response``
-#: interpolates the input linearly between samples and so underestimates the
-#: residual by about ``3.3 / N^2`` (relative) at ``N`` points per period: 200
-#: keeps that below 1e-4.
+#: interpolates the input linearly between samples, which scales the mode's
+#: response by ``sinc^2(pi/N)``: it underestimates the residual by about
+#: ``3.3 / N^2`` (relative) at ``N`` points per period; 200 keeps that below 1e-4.
 DEFAULT_SAMPLES_PER_PERIOD = 200
 
-_GRID_PER_PERIOD = 16
-_NEWTON_STEPS = 6
-_CANDIDATES = 4
+#: Least grid points per mode period (or per period of a faster harmonic).
+_GRID_PER_PERIOD = 8
+#: Fewest grid intervals per segment.
+_MIN_POINTS = 4
+#: Grids smaller than this take ``exp`` directly rather than as a product of two tables.
+_DIRECT_EXP = 4096
+#: Safeguarded Newton: at most this many steps, stopping when a step is below
+#: ``_STEP_TOL`` of the bracket (the value is then exact to ~1e-20).
+_MAX_STEPS = 40
+_STEP_TOL = 1e-10
+#: ... or when Newton's predicted gain is below this fraction of ``|y|``.
+_GAIN_TOL = 2.0**-56
+#: Grid local maxima at least this fraction of the grid maximum are polished.
+#: On a grid of 8 points per period an oscillation's peak is underestimated by
+#: at most ``1 - cos(pi/8)`` (7.6 %), so 0.75 keeps every peak that can be the
+#: largest.
+_CANDIDATE_BAND = 0.75
+#: Rounding amplification accepted from the ``1/lambda`` expansion on a short
+#: segment before switching to the Taylor series (see :func:`_taylor_radius`).
+_AMPLIFICATION = 64.0
 
 
 @dataclass(frozen=True)
@@ -102,6 +121,30 @@ def _acceleration(law: Law) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     return h, poly, harmonic
 
 
+def _acceleration_at(
+    poly: np.ndarray, harmonic: object, u: np.ndarray, orders: int
+) -> list[np.ndarray]:
+    """Acceleration ``poly(u) + ac cos(W u) + as sin(W u)`` and its derivatives.
+
+    ``poly`` holds ascending coefficients in its last axis, ``harmonic`` is
+    ``(W, ac, as)`` or None; all broadcast against ``u``. Returns derivative
+    orders ``0 .. orders - 1`` (at most 3).
+    """
+    k = poly.shape[-1]
+    out = []
+    for order in range(orders):
+        value = np.zeros(np.broadcast_shapes(np.shape(u), poly.shape[:-1]))
+        for j in range(k - 1, order - 1, -1):
+            value = value * u + poly[..., j] * math.perm(j, order)
+        out.append(value)
+    if harmonic is not None:
+        w, ac, as_ = harmonic
+        c, s = np.cos(w * u), np.sin(w * u)
+        for order, (cc, ss) in enumerate(((c, s), (-s, c), (-c, -s))[:orders]):
+            out[order] = out[order] + w**order * (ac * cc + as_ * ss)
+    return out
+
+
 def _phi(z: np.ndarray) -> np.ndarray:
     """``(exp(z) - 1) / z``, 1 at 0, without cancellation."""
     zero = z == 0
@@ -109,11 +152,50 @@ def _phi(z: np.ndarray) -> np.ndarray:
     return np.where(zero, 1.0, np.expm1(safe) / safe)
 
 
+def _taylor_terms(x: float) -> int:
+    """Smallest ``M`` with ``x^M / M! < eps / 8``."""
+    term, m = 1.0, 0
+    while term >= np.finfo(float).eps / 8:
+        m += 1
+        term *= x / m
+    return m
+
+
+def _taylor_radius(degree: int) -> float:
+    """``|lambda| h`` below which the ``1/lambda`` form of a degree-``degree``
+    polynomial's response amplifies rounding more than ``_AMPLIFICATION`` times.
+
+    Its term in ``p_j`` is ``j! p_j / lambda^(j+1)``, against the response's own
+    size ``p_j h^(j+1) / (j+1)``: a ratio ``(j+1)! / (|lambda| h)^(j+1)``.
+    """
+    return max(
+        (math.factorial(m) / _AMPLIFICATION) ** (1.0 / m) for m in range(1, degree + 2)
+    )
+
+
 class _Response:
     """The exact error response of a flat batch of modes to one law.
 
     ``omega`` and ``zeta`` are 1-d arrays of the same length ``n``; member ``c``
     of the batch is the mode ``(omega[c], zeta[c])``.
+
+    On segment ``i`` (local time ``u``, length ``h_i``, acceleration
+    ``p(u) + f exp(jWu) + conj(f) exp(-jWu)``) the state is
+
+        q(u) = exp(-lambda u) C_i + r(u) + g1 exp(jWu) + g2 exp(-jWu)
+
+    with ``r`` the polynomial particular solution expanded in ``1/lambda``,
+    ``g1 = f / (lambda + jW)``, ``g2 = conj(f) / (lambda - jW)`` and ``C_i``
+    matching the start value. Two (segment, member) cases are summed another
+    way, where these forms cancel:
+
+    * ``|lambda| h_i`` small against the polynomial's degree
+      (:func:`_taylor_radius`): the polynomial part as the Taylor series of
+      ``q`` in ``u``, ``c_0 = q_i``, ``c_{j+1} = (p_j - lambda c_j) / (j + 1)``,
+      whose terms are bounded by ``exp(|lambda| h_i)``;
+    * near resonance, ``|lambda +- jW| h_i < 1``: the harmonic part as
+      ``exp(-lambda u) u (f phi((lambda + jW) u) + conj(f) phi((lambda - jW) u))``
+      with ``phi(z) = expm1(z)/z``, which needs no special case at resonance.
     """
 
     def __init__(self, law: Law, omega: np.ndarray, zeta: np.ndarray) -> None:
@@ -131,116 +213,303 @@ class _Response:
         for j in range(k - 1, -1, -1):
             nxt = (self.poly[:, j, None] - (j + 1) * nxt) / self.lam
             self.r[:, j] = nxt
+        x = np.abs(self.lam)[None, :] * self.h[:, None]
+        nonzero = self.poly != 0
+        degree = np.where(nonzero.any(axis=1), k - 1 - np.argmax(nonzero[:, ::-1], axis=1), 0)
+        radius = np.array([_taylor_radius(int(d)) for d in degree])
+        taylor = nonzero.any(axis=1)[:, None] & (x < radius[:, None])
+        # harmonic particular solution and the near-resonant pairs
+        self.g = np.zeros((2, m, n), dtype=complex)
+        resonant = np.zeros((m, n), dtype=bool)
+        if self.harm is not None:
+            w, ac, as_ = (row[:, None] for row in self.harm)
+            f = 0.5 * (ac - 1j * as_)  # a_h = f exp(jWu) + conj(f) exp(-jWu)
+            z1, z2 = self.lam + 1j * w, self.lam - 1j * w
+            resonant = (f != 0) & (np.minimum(abs(z1), abs(z2)) * self.h[:, None] < 1.0)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                self.g[0] = np.where(resonant, 0.0, f / np.where(resonant, 1.0, z1))
+                self.g[1] = np.where(resonant, 0.0, np.conj(f) / np.where(resonant, 1.0, z2))
+        self.special = taylor | resonant
+        self.tpos = np.full((m, n), -1)
+        self.tpos[taylor] = np.arange(np.count_nonzero(taylor))
+        # past the forcing's degree the terms fall like x^m / m!: k + M terms suffice
+        terms = k + _taylor_terms(float(x[taylor].max())) if taylor.any() else 0
+        self.tcoef = np.zeros((terms + 1, np.count_nonzero(taylor)), dtype=complex)
         self.starts = np.zeros((m, n), dtype=complex)
+        self.c = np.zeros((m, n), dtype=complex)
         cols = np.arange(n)
         q = np.zeros(n, dtype=complex)
         for i in range(m):
             self.starts[i] = q
-            q = self.q(np.full(n, i), np.full(n, self.h[i]), cols)
+            self.c[i] = q - self.r[i, 0] - self.g[0, i] - self.g[1, i]
+            if taylor[i].any():
+                tcols = np.flatnonzero(taylor[i])
+                pos, lam = self.tpos[i, tcols], self.lam[tcols]
+                self.tcoef[0, pos] = q[tcols]
+                for j in range(terms):
+                    p = self.poly[i, j] if j < k else 0.0
+                    self.tcoef[j + 1, pos] = (p - lam * self.tcoef[j, pos]) / (j + 1)
+            q = _Points(self, i, cols).state(np.full(n, self.h[i]))
         self.end = q
 
-    def q(self, seg: np.ndarray, u: np.ndarray, col: np.ndarray) -> np.ndarray:
-        """The complex state at local time ``u`` of segment ``seg``, batch member ``col``."""
+    def _q_careful(self, seg: np.ndarray | int, u: np.ndarray, col: np.ndarray) -> np.ndarray:
+        """``q`` for the (segment, member) pairs where the fast form cancels.
+
+        The arguments broadcast together (a scalar ``seg`` with a grid of ``u``
+        against a column of members, or three 1-d arrays).
+        """
         lam = self.lam[col]
-        r = self.r[seg, :, col]  # (..., k)
-        rp = np.zeros(u.shape, dtype=complex)
+        decay = np.exp(-lam * u)
+        r = self.r[seg, :, col]
+        rp = np.zeros(np.broadcast_shapes(np.shape(u), r.shape[:-1]), dtype=complex)
         for j in range(r.shape[-1] - 1, -1, -1):
             rp = rp * u + r[..., j]
-        decay = np.exp(-lam * u)
         value = decay * (self.starts[seg, col] - r[..., 0]) + rp
+        pos = self.tpos[seg, col]
+        taylor = pos >= 0
+        if np.any(taylor):
+            coef = self.tcoef[:, np.where(taylor, pos, 0)]
+            series = np.zeros(value.shape, dtype=complex)
+            for j in range(coef.shape[0] - 1, -1, -1):
+                series = series * u + coef[j]
+            value = np.where(taylor, series, value)
         if self.harm is not None:
             w, ac, as_ = self.harm[:, seg]
-            f = 0.5 * (ac - 1j * as_)  # a_h = f exp(jwu) + conj(f) exp(-jwu)
+            f = 0.5 * (ac - 1j * as_)
             value = value + decay * u * (
                 f * _phi((lam + 1j * w) * u) + np.conj(f) * _phi((lam - 1j * w) * u)
             )
         return value
 
-    def acceleration(self, seg: np.ndarray, u: np.ndarray, order: int = 0) -> np.ndarray:
-        """Derivative ``order`` (0..2) of the law's acceleration on segment ``seg``."""
-        poly = self.poly[seg]  # (..., k)
-        value = np.zeros(u.shape)
-        for j in range(poly.shape[-1] - 1, order - 1, -1):
-            value = value * u + poly[..., j] * math.perm(j, order)
-        if self.harm is not None:
-            w, ac, as_ = self.harm[:, seg]
-            c, s = np.cos(w * u), np.sin(w * u)
-            c, s = ((c, s), (-s, c), (-c, -s))[order]
-            value = value + w**order * (ac * c + as_ * s)
-        return value
+    def acceleration(self, i: int, u: np.ndarray) -> np.ndarray:
+        """The law's acceleration on segment ``i`` at local times ``u``."""
+        harmonic = None if self.harm is None else self.harm[:, i]
+        return _acceleration_at(self.poly[i], harmonic, u, 1)[0]
 
-    def measure(
-        self, seg: np.ndarray, u: np.ndarray, col: np.ndarray, quasi_static: bool
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``y`` and its first two time derivatives, ``y = eps - [a/omega^2]``.
+    def _error_grid(self, i: int, count: int, cols: np.ndarray) -> np.ndarray:
+        """``eps = Im(q) / omega_d`` on the uniform grid ``u_j = j h_i / (count - 1)``.
 
-        With ``q' = -lambda q + a`` and ``q'' = lambda^2 q - lambda a + a'``:
-        ``eps = Im q / omega_d``, ``eps' = Im(-lambda q)/omega_d``,
-        ``eps'' = Im(lambda^2 q)/omega_d + a``.
+        :meth:`_Points.state` taken to its imaginary part, shape
+        ``(cols.size, count)``; the decay ``exp(-lambda u_j)`` is the product of
+        ``exp(-lambda u_{aB})`` and ``exp(-lambda u_b)`` (``j = aB + b``), two
+        short tables, as exact as one exponential. The special pairs go through
+        :meth:`_q_careful`.
         """
-        q = self.q(seg, u, col)
-        lam, wd = self.lam[col], self.omega_d[col]
-        a = self.acceleration(seg, u)
-        y = q.imag / wd
-        dy = (-lam * q).imag / wd
-        d2y = (lam * lam * q).imag / wd + a
-        if quasi_static:
-            w2 = self.omega[col] ** 2
-            y = y - a / w2
-            dy = dy - self.acceleration(seg, u, 1) / w2
-            d2y = d2y - self.acceleration(seg, u, 2) / w2
-        return y, dy, d2y
+        delta = self.h[i] / (count - 1)
+        u = np.arange(count) * delta
+        lam = self.lam[cols, None]
+        if cols.size * count < _DIRECT_EXP:
+            decay = np.exp(-lam * u)
+        else:
+            block = math.isqrt(count - 1) + 1
+            coarse = np.exp(-lam * (np.arange(-(-count // block)) * (block * delta)))
+            fine = np.exp(-lam * (np.arange(block) * delta))
+            decay = (coarse[:, :, None] * fine[:, None, :]).reshape(cols.size, -1)[:, :count]
+        c = self.c[i, cols, None]
+        im = c.real * decay.imag + c.imag * decay.real
+        r = self.r[i][:, cols, None].imag
+        rp = r[-1]
+        for j in range(r.shape[0] - 2, -1, -1):
+            rp = rp * u + r[j]
+        im = im + rp
+        if self.harm is not None:
+            wu = self.harm[0, i] * u
+            g1, g2 = self.g[0, i, cols, None], self.g[1, i, cols, None]
+            im = im + (g1.imag + g2.imag) * np.cos(wu) + (g1.real - g2.real) * np.sin(wu)
+        special = self.special[i, cols]
+        if special.any():
+            special = np.flatnonzero(special)
+            im[special] = self._q_careful(i, u[None, :], cols[special, None]).imag
+        return im / self.omega_d[cols, None]
 
     def peaks(self) -> tuple[np.ndarray, np.ndarray]:
         """``(during_motion, peak_error)``: ``max |eps - a/omega^2|`` and ``max |eps|``.
 
-        One grid of at least ``_GRID_PER_PERIOD`` points per period (segment ends
-        included, so one-sided limits at jumps of ``a`` count) serves both; the
-        largest local maxima of each are then polished by Newton's method on
-        ``y' = 0`` within their segment.
+        Each segment gets a uniform grid of at least ``_GRID_PER_PERIOD`` points
+        per period of the mode (or of the law's harmonic, if faster), ends
+        included, so one-sided limits at jumps of ``a`` count; one grid serves
+        both measures. Every local maximum of the grid *within its segment* (an
+        end counts against its one neighbour in the segment) that comes within
+        ``_CANDIDATE_BAND`` of the largest grid value is polished by a
+        safeguarded Newton's method on ``y' = 0`` between its neighbours
+        (:meth:`_polish`), from the crest of the mode's oscillation fitted
+        through the three points.
         """
-        n = self.omega.size
-        w_max = float(self.omega.max())
-        counts = np.maximum(
-            2, np.ceil(self.h * w_max / (2 * math.pi) * _GRID_PER_PERIOD).astype(int)
-        ) + 1
+        return self._polish(*self._candidates(np.arange(self.omega.size)))
+
+    def _candidates(self, cols: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Grid maxima of members ``cols``, and the points to polish.
+
+        Returns ``best`` ``(2, cols.size)`` (grid maxima of ``during_motion``
+        and ``peak_error``) and, per candidate, its measure (0 or 1), member,
+        segment, starting local time and bracket (its grid neighbours).
+        """
+        w_grid = float(self.omega[cols].max())
+        w2 = (self.omega[cols] ** 2)[:, None]
+        counts = [
+            max(_MIN_POINTS, math.ceil(h * (w_grid if self.harm is None else max(
+                w_grid, abs(float(self.harm[0, i])))) / (2 * math.pi) * _GRID_PER_PERIOD)) + 1
+            for i, h in enumerate(self.h)
+        ]
+        ends = np.cumsum([0, *counts])
+        ay = np.empty((2, cols.size, ends[-1]))  # (measure, member, point)
+        for i, count in enumerate(counts):
+            eps = self._error_grid(i, count, cols)
+            u = np.arange(count) * (self.h[i] / (count - 1))
+            part = slice(ends[i], ends[i + 1])
+            np.abs(eps - self.acceleration(i, u) / w2, out=ay[0, :, part])
+            np.abs(eps, out=ay[1, :, part])
         seg = np.repeat(np.arange(self.h.size), counts)
-        u = np.concatenate([np.linspace(0.0, h, c) for h, c in zip(self.h, counts, strict=True)])
-        cols = np.arange(n)[:, None]
-        eps = self.q(seg[None, :], u[None, :], cols).imag / self.omega_d[:, None]
-        deflection = self.acceleration(seg, u)[None, :] / (self.omega**2)[:, None]
-        return (
-            self._polish(np.abs(eps - deflection), seg, u, quasi_static=True),
-            self._polish(np.abs(eps), seg, u, quasi_static=False),
-        )
+        step = (self.h / (np.array(counts) - 1))[seg]
+        u = (np.arange(ends[-1]) - ends[seg]) * step
+        same = seg[1:] == seg[:-1]  # points j and j + 1 in one segment
+        left = np.concatenate([[False], same])
+        right = np.concatenate([same, [False]])
+        best = ay.max(axis=2)
+        local = ay >= _CANDIDATE_BAND * best[..., None]
+        local[..., 1:] &= ~same | (ay[..., 1:] >= ay[..., :-1])
+        local[..., :-1] &= ~same | (ay[..., :-1] >= ay[..., 1:])
+        flat = ay.reshape(-1)
+        at = np.flatnonzero(local)
+        kind, rest = np.divmod(at, local.shape[1] * local.shape[2])
+        rows, idx = np.divmod(rest, local.shape[2])
+        # the maximum lies between the neighbours in the segment; start at the
+        # crest of ``c + P cos(theta) + Q sin(theta)`` (the mode's oscillation,
+        # ``theta = omega_d (u - u_j)``) through the three points
+        inner = left[idx] & right[idx]
+        mid = flat[at]
+        lo = np.where(left[idx], flat[np.maximum(at - 1, 0)], mid)
+        hi = np.where(right[idx], flat[np.minimum(at + 1, flat.size - 1)], mid)
+        phase = self.omega_d[cols[rows]] * step[idx]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            crest = np.arctan2(0.5 * (hi - lo) / np.sin(phase),
+                               0.5 * (hi + lo - 2 * mid) / (np.cos(phase) - 1.0)) / phase
+        shift = np.where(inner & (hi + lo - 2 * mid < 0), crest, 0.0)
+        start = u[idx] + np.clip(shift, -1.0, 1.0) * step[idx]
+        bracket = (np.where(left[idx], u[idx] - step[idx], u[idx]),
+                   np.where(right[idx], u[idx] + step[idx], u[idx]))
+        return best, kind, cols[rows], seg[idx], start, bracket
 
     def _polish(
-        self, ay: np.ndarray, seg: np.ndarray, u: np.ndarray, *, quasi_static: bool
-    ) -> np.ndarray:
-        """Row-wise max of the grid values ``ay``, refined at the best local maxima."""
-        best = ay.max(axis=1)
-        interior = np.zeros_like(ay, dtype=bool)
-        interior[:, 1:-1] = (ay[:, 1:-1] >= ay[:, :-2]) & (ay[:, 1:-1] >= ay[:, 2:])
-        score = np.where(interior, ay, -1.0)
-        top = np.argpartition(score, -_CANDIDATES, axis=1)[:, -_CANDIDATES:] if (
-            score.shape[1] > _CANDIDATES
-        ) else np.broadcast_to(np.arange(score.shape[1]), score.shape)
-        valid = np.take_along_axis(score, top, axis=1) >= 0
-        cs = np.broadcast_to(np.arange(ay.shape[0])[:, None], top.shape)
-        sg, uu = seg[top], u[top]
-        hh = self.h[sg]
-        for _ in range(_NEWTON_STEPS):
-            _, dy, d2y = self.measure(sg, uu, cs, quasi_static)
+        self, best: np.ndarray, kind: np.ndarray, rows: np.ndarray, seg: np.ndarray,
+        u: np.ndarray, bracket: tuple[np.ndarray, np.ndarray],
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """``best[kind, row]`` raised to ``|y|`` along safeguarded Newton iterates.
+
+        ``kind`` 0 is ``during_motion`` (deflection removed), 1 ``peak_error``.
+        Each candidate climbs ``|y|`` inside its bracket (its grid neighbours, in
+        its segment): a Newton step on ``y' = 0`` where it goes uphill and stays
+        in the bracket, else bisection towards the uphill side, which shrinks
+        the bracket. Every iterate is a true ``|y|``; a candidate stops when
+        Newton's predicted gain is below the rounding of ``|y|``
+        (``_GAIN_TOL``) or its step below ``_STEP_TOL`` of its bracket, after at
+        most ``_MAX_STEPS``.
+        """
+        points = _Points(self, seg, rows, kind == 0)
+        lo, hi = (np.minimum(np.maximum(b, 0.0), self.h[seg]) for b in bracket)
+        u = np.clip(u, lo, hi)
+        tol = _STEP_TOL * (hi - lo)
+        value = np.zeros(u.size)
+        where = np.arange(u.size)  # positions of the points still moving
+        for _ in range(_MAX_STEPS):
+            y, dy, d2y = points.measure(u)
+            value[where] = np.maximum(value[where], np.abs(y))
+            up = np.sign(y) * dy  # > 0: |y| grows with u
+            lo = np.where(up > 0, u, lo)
+            hi = np.where(up < 0, u, hi)
             with np.errstate(divide="ignore", invalid="ignore"):
-                step = np.where(d2y != 0, dy / d2y, 0.0)
-            uu = np.clip(uu - step, 0.0, hh)
-        yv, _, _ = self.measure(sg, uu, cs, quasi_static)
-        return np.maximum(best, np.where(valid, np.abs(yv), 0.0).max(axis=1))
+                newton = u - dy / d2y
+            good = (np.sign(y) * d2y < 0) & (newton >= lo) & (newton <= hi)
+            nxt = np.where(good, newton, np.where(up > 0, 0.5 * (u + hi), 0.5 * (lo + u)))
+            # done: at a stationary point, the bracket closed, or Newton's
+            # predicted gain |y' step| / 2 below the rounding of |y|
+            gain = 0.5 * np.abs(dy * (nxt - u))
+            moving = (up != 0) & (np.abs(nxt - u) > tol) & ~(good & (gain <= _GAIN_TOL * np.abs(y)))
+            if not moving.any():
+                break
+            u = nxt
+            if np.count_nonzero(moving) < 0.75 * moving.size:
+                points = points.take(moving)
+                u, lo, hi, tol, where = u[moving], lo[moving], hi[moving], tol[moving], where[
+                    moving]
+        best = best.copy()
+        np.maximum.at(best, (kind, rows), value)
+        return best[0], best[1]
 
     @property
     def residual(self) -> np.ndarray:
         """Envelope of the free vibration at ``T_f``: ``|q(T_f)| / omega_d``."""
         return np.abs(self.end) / self.omega_d
+
+
+class _Points:
+    """Points ``(segment, member)`` of a :class:`_Response` (1-d arrays), their
+    constants gathered once, evaluated at any local times ``u``: the state ``q``
+    in the fast form of :class:`_Response` (the special pairs through
+    :meth:`_Response._q_careful`) and the measures built on it."""
+
+    def __init__(
+        self, resp: _Response, seg: np.ndarray | int, col: np.ndarray,
+        removed: np.ndarray | None = None,
+    ) -> None:
+        if np.ndim(seg) == 0:  # one segment: plain row indexing, then the members
+            seg = np.full(col.size, seg)
+            i = int(seg[0]) if col.size else 0
+            self.c, self.r = resp.c[i][col], resp.r[i][:, col].T
+            self.poly = np.broadcast_to(resp.poly[i], (col.size, resp.poly.shape[1]))
+            self.special = resp.special[i][col]
+            g1, g2 = resp.g[0, i][col], resp.g[1, i][col]
+        else:
+            self.c, self.r = resp.c[seg, col], resp.r[seg, :, col]  # r: (N, k)
+            self.poly = resp.poly[seg]
+            self.special = resp.special[seg, col]
+            g1, g2 = resp.g[0, seg, col], resp.g[1, seg, col]
+        self.resp, self.seg, self.col = resp, seg, col
+        self.lam, self.wd = resp.lam[col], resp.omega_d[col]
+        self.removed = (np.zeros(col.size) if removed is None
+                        else np.where(removed, 1.0 / resp.omega[col] ** 2, 0.0))
+        self.harm = None if resp.harm is None else (*resp.harm[:, seg], g1, g2)
+
+    def take(self, keep: np.ndarray) -> _Points:
+        """The points where ``keep`` is true."""
+        new = object.__new__(_Points)
+        new.resp = self.resp
+        for name in ("seg", "col", "lam", "wd", "c", "r", "poly", "removed", "special"):
+            setattr(new, name, getattr(self, name)[keep])
+        new.harm = None if self.harm is None else tuple(a[keep] for a in self.harm)
+        return new
+
+    def state(self, u: np.ndarray) -> np.ndarray:
+        """``q = exp(-lambda u) C + r(u) + g1 exp(jWu) + g2 exp(-jWu)``."""
+        r = self.r
+        q = r[:, -1]
+        for j in range(r.shape[1] - 2, -1, -1):
+            q = q * u + r[:, j]
+        q = np.exp(-self.lam * u) * self.c + q
+        if self.harm is not None:
+            w, _, _, g1, g2 = self.harm
+            e = np.exp(1j * (w * u))
+            q = q + g1 * e + g2 * np.conj(e)
+        if self.special.any():
+            sp = self.special
+            q[sp] = self.resp._q_careful(self.seg[sp], u[sp], self.col[sp])
+        return q
+
+    def measure(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``y = eps - removed a`` and its first two derivatives at local times ``u``.
+
+        With ``q' = -lambda q + a`` and ``q'' = lambda^2 q - lambda a + a'``:
+        ``eps = Im q / omega_d``, ``eps' = Im(-lambda q)/omega_d``,
+        ``eps'' = Im(lambda^2 q)/omega_d + a``.
+        """
+        q = self.state(u)
+        harmonic = None if self.harm is None else self.harm[:3]
+        a, da, d2a = _acceleration_at(self.poly, harmonic, u, 3)
+        lam, wd = self.lam, self.wd
+        lq = lam * q
+        y, dy, d2y = q.imag / wd, -lq.imag / wd, (lam * lq).imag / wd + a
+        m = self.removed
+        return y - m * a, dy - m * da, d2y - m * d2a
 
 
 def _check_law(law: object) -> Law:
@@ -321,7 +590,7 @@ def vibration_graph(
     law = _check_law(law)
     tau = np.asarray(check_positive("tau", tau), dtype=float)
     if tau.size == 0:
-        raise ParameterError("tau must not be empty")
+        raise ParameterError(f"tau must not be empty, got {tau!r}")
     zeta = np.asarray(check_in_range("zeta", zeta, 0.0, 1.0), dtype=float)
     tau, zeta = (a.ravel() for a in np.broadcast_arrays(tau, zeta))
     if law.n_segments == 0:
@@ -377,12 +646,13 @@ def simulate(
     """
     law = _check_law(law)
     mode = _mode_of(system)
-    if isinstance(samples_per_period, bool) or not isinstance(samples_per_period, int) or (
-        samples_per_period < 4
-    ):
+    if isinstance(samples_per_period, bool) or not isinstance(
+        samples_per_period, (int, np.integer)
+    ) or samples_per_period < 4:
         raise ParameterError(
             f"samples_per_period must be an integer >= 4, got {samples_per_period!r}"
         )
+    samples_per_period = int(samples_per_period)
     settle_periods = float(check_finite("settle_periods", settle_periods))
     if settle_periods < 0:
         raise ParameterError(f"settle_periods must be >= 0, got {settle_periods!r}")
