@@ -16,11 +16,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 
 from ._validation import ParameterError, check_in_range, check_nonnegative, check_positive
+
+if TYPE_CHECKING:  # python-control imports matplotlib: load it only when used
+    import control
 
 __all__ = ["FlexibleMode", "TwoMassAxis"]
 
@@ -82,6 +85,8 @@ class FlexibleMode:
     @cached_property
     def error_tf(self) -> control.TransferFunction:
         """``eps / x_ref`` (eq. 3) as a named :class:`control.TransferFunction`."""
+        import control
+
         w, z = self.omega_n, self.zeta
         return control.tf([1.0, 0.0, 0.0], [1.0, 2 * z * w, w * w], inputs="x_ref",
                           outputs="error", name="error")
@@ -96,6 +101,8 @@ class FlexibleMode:
         (with ``zeta'/omega' = zeta_n/omega_n``), ``eps = x_ref - x_load``.
         Controllable form with ``z'' + 2 zeta omega z' + omega^2 z = x_ref``.
         """
+        import control
+
         w, z = self.omega_n, self.zeta
         a = [[0.0, 1.0], [-w * w, -2 * z * w]]
         b = [[0.0], [1.0]]
@@ -202,6 +209,8 @@ class TwoMassAxis:
     @cached_property
     def motor_velocity_tf(self) -> control.TransferFunction:
         """``V1/F``: motor velocity over force (eq. 1)."""
+        import control
+
         wp, zp, wn, zn = self.omega_prime, self.zeta_prime, self.omega_n, self.zeta_n
         num = [1.0 / wp**2, 2 * zp / wp, 1.0]
         den = self.m_tot * np.array([1.0 / wn**2, 2 * zn / wn, 1.0, 0.0])
@@ -210,6 +219,8 @@ class TwoMassAxis:
     @cached_property
     def load_velocity_tf(self) -> control.TransferFunction:
         """``V2/V1``: load velocity over motor velocity (eq. 1)."""
+        import control
+
         wp, zp = self.omega_prime, self.zeta_prime
         return control.tf([2 * zp / wp, 1.0], [1.0 / wp**2, 2 * zp / wp, 1.0],
                           inputs="motor_velocity", outputs="load_velocity", name="transmission")

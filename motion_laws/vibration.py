@@ -39,14 +39,17 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 import pandas as pd
 
 from ._validation import ParameterError, check_finite, check_in_range, check_positive
 from .axis import FlexibleMode, TwoMassAxis
 from .law import Law
+
+if TYPE_CHECKING:  # python-control imports matplotlib: load it only when used
+    import control
 
 __all__ = [
     "DEFAULT_SAMPLES_PER_PERIOD",
@@ -661,4 +664,6 @@ def simulate(
     timepts = np.arange(n + 1) * dt
     x_ref = law.evaluate(timepts)
     sys = system.error_ss if isinstance(system, TwoMassAxis) else system.load_ss
+    import control
+
     return control.forced_response(sys, timepts, inputs=x_ref)

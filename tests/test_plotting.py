@@ -135,12 +135,10 @@ def _loads_matplotlib(statement):
 
 
 def test_import_motion_laws_does_not_import_matplotlib():
-    if _loads_matplotlib("import motion_laws") and _loads_matplotlib("import control"):
-        pytest.xfail(
-            "python-control imports matplotlib when imported, and motion_laws imports control "
-            "at module level (axis.py, vibration.py)"
-        )
+    # python-control imports matplotlib, so the package loads it only where it is used
     assert not _loads_matplotlib("import motion_laws")
+    assert not _loads_matplotlib("import motion_laws; motion_laws.FlexibleMode(12.1)")
+    assert _loads_matplotlib("import motion_laws.plotting")
 
 
 # --------------------------------------------------------------------------- profiles
