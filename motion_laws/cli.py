@@ -794,9 +794,8 @@ def _cmd_report(args: argparse.Namespace) -> int:
                "error and residual vibration (paper Fig. 14)", plotting.plot_bench_response(
                    data["responses"], law_durations={n: law.duration for n, law in
                                                      moves.items()}))
-        # residual / |D| is the fraction of what an unshaped step of the distance leaves
+        # plot_robustness draws residual_relative (residual / |D|) when the table has it
         laws = tables["robustness_laws.csv"]
-        laws = laws.drop(columns="residual").rename(columns={"residual_relative": "residual"})
         figure("robustness_laws.png", "Residual of the tuned laws and of the paper's plain rule "
                "against a frequency error, as a fraction of the distance (what an unshaped step "
                "leaves); dashed: the tolerance", plotting.plot_robustness(
