@@ -19,6 +19,7 @@ from .laws import (
     get_law,
     jerk_limited,
     law_from_plan,
+    law_from_snap_plan,
     minimum_jerk,
     minimum_snap,
     move_time_increase,
@@ -28,8 +29,10 @@ from .laws import (
 )
 from .planning import (
     CascadePlan,
+    SnapPlan,
     plan_bang_bang_acceleration,
     plan_jerk_limited,
+    plan_snap_cascade,
     plan_snap_limited,
 )
 from .vibration import (
@@ -55,6 +58,7 @@ __all__ = [
     "ParameterError",
     "Peaks",
     "Segment",
+    "SnapPlan",
     "TestBench",
     "TwoMassAxis",
     "Vibration",
@@ -63,12 +67,14 @@ __all__ = [
     "get_law",
     "jerk_limited",
     "law_from_plan",
+    "law_from_snap_plan",
     "minimum_jerk",
     "minimum_snap",
     "move_time_increase",
     "performance_indices",
     "plan_bang_bang_acceleration",
     "plan_jerk_limited",
+    "plan_snap_cascade",
     "plan_snap_limited",
     "shapers",
     "simulate",

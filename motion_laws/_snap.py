@@ -4,7 +4,7 @@ The move is a step of height ``D`` passed through four moving averages of widths
 ``w_1 = D/v``, ``w_2 = v/a``, ``w_3 = a/j``, ``w_4 = j/s`` (``v, a, j, s`` the
 peaks reached), ordered so that every level reaches its plateau:
 ``w_3 >= w_4``, ``w_2 >= w_3 + w_4``, ``w_1 >= w_2 + w_3 + w_4``.
-:func:`plan_snap_limited` returns the widths of the shortest such cascade that
+:func:`plan_snap_cascade` returns the widths of the shortest such cascade that
 respects the four limits.
 """
 
@@ -15,7 +15,7 @@ import numpy as np
 from ._validation import check_finite, check_optional_limit, check_positive
 from .planning import CascadePlan, _broadcast
 
-__all__ = ["plan_snap_limited"]
+__all__ = ["plan_snap_cascade"]
 
 
 def _accel_at_velocity(v: np.ndarray, j: np.ndarray, s: np.ndarray) -> np.ndarray:
@@ -58,7 +58,7 @@ def _unlimited_velocity(
     return np.where(dist >= d_a, v_acc, np.where(dist >= d_j, v_jerk, v_snap))
 
 
-def plan_snap_limited(
+def plan_snap_cascade(
     distance: np.ndarray | float,
     *,
     a_max: np.ndarray | float,

@@ -37,9 +37,10 @@ from ._validation import (
     check_optional_limit,
     check_positive,
 )
-from .law import Law
+from .law import Law, Segment
 from .planning import (
     CascadePlan,
+    SnapPlan,
     _plain_scalars,
     plan_bang_bang_acceleration,
     plan_jerk_limited,
@@ -53,6 +54,7 @@ __all__ = [
     "get_law",
     "jerk_limited",
     "law_from_plan",
+    "law_from_snap_plan",
     "minimum_jerk",
     "minimum_snap",
     "move_time_increase",
@@ -170,6 +172,26 @@ def law_from_plan(name: str, plan: CascadePlan, limits: Mapping[str, float]) -> 
     )
 
 
+def law_from_snap_plan(name: str, plan: SnapPlan, limits: Mapping[str, float]) -> Law:
+    """The law of one planned move (scalar distance), snap given phase by phase."""
+    if plan.distance.ndim != 0:
+        raise ParameterError(
+            f"law_from_snap_plan takes the plan of a single move, got distance of shape "
+            f"{plan.distance.shape}"
+        )
+    distance = float(plan.distance)
+    if distance == 0.0:
+        return Law.from_segments(name, [], top=4, distance=0.0, limits=limits)
+    j, a, _, _ = plan.states()
+    segments = []
+    for k, (h, u) in enumerate(zip(plan.durations.tolist(), plan.snap.tolist(), strict=True)):
+        if h <= 0:
+            continue
+        start = {3: float(j[k]), 2: float(a[k])} if u == 0 else None
+        segments.append(Segment(h, (u,), start=start))
+    return Law.from_segments(name, segments, top=4, distance=distance, limits=limits)
+
+
 def _limits(**limits: float | None) -> dict[str, float]:
     return {k: (math.inf if v is None else float(v)) for k, v in limits.items()}
 
@@ -231,7 +253,7 @@ def jerk_limited(
 def snap_limited(
     distance: float, *, a_max: float, j_max: float, s_max: float, v_max: float | None = None
 ) -> Law:
-    """Snap-limited law (bang-bang of snap), jerk continuous and zero at both ends.
+    """Time-optimal snap-limited law (bang-bang of snap), jerk continuous, zero at both ends.
 
     Parameters
     ----------
@@ -252,12 +274,15 @@ def snap_limited(
 
     Notes
     -----
-    A step through boxes of widths ``D/v, v/a, a/j, j/S_m``; see
-    :func:`motion_laws.planning.plan_snap_limited` for the choice of widths.
+    The snap phases of :func:`motion_laws.planning.plan_snap_limited`: the
+    fastest move for these limits, which is the box cascade ``D/v, v/a, a/j,
+    j/S_m`` of :func:`motion_laws.planning.plan_snap_cascade` with a cruise
+    phase, and otherwise a profile whose jerk does not return to zero where the
+    acceleration changes sign.
     """
     plan = plan_snap_limited(distance, a_max=a_max, j_max=j_max, s_max=s_max, v_max=v_max)
     limits = _limits(a_max=a_max, j_max=j_max, s_max=s_max, v_max=v_max)
-    return law_from_plan("snap_limited", plan, limits)
+    return law_from_snap_plan("snap_limited", plan, limits)
 
 
 # --------------------------------------------------------------------------- smooth laws
@@ -542,8 +567,10 @@ def move_time_increase(
         Peak acceleration (m/s^2), > 0.
     j_max, s_max : float, optional
         Limits of the jerk- and snap-limited laws. By default each takes the
-        smallest limits at which it still reaches ``a_max`` (triangular
-        acceleration), which gives the upper end of its range, +41.4 %.
+        limits that give the upper end of its range at peak acceleration
+        ``a_max``: triangular acceleration for the jerk-limited law (+41.4 %),
+        the snap limit alone for the snap-limited law (+43.5 %, the paper's
+        "+44 %").
 
     Returns
     -------
@@ -558,8 +585,13 @@ def move_time_increase(
     Bang-bang: ``T = 2 sqrt(D/A)``. A smooth law with normalised peak
     ``a_n = max|a| T^2/D`` lasts ``sqrt(a_n D/A)``: increases
     ``sqrt(2 pi)/2 - 1`` (sine), ``sqrt(2) - 1`` (sine^2), ``sqrt(10/sqrt3)/2 - 1``
-    (minimum jerk), about 37.1 % (minimum snap). Triangular acceleration (jerk or
-    snap limited at their smallest useful limits) gives ``sqrt(2) - 1``.
+    (minimum jerk), about 37.1 % (minimum snap). Triangular acceleration gives
+    ``sqrt(2) - 1`` for the jerk-limited law. The slowest time-optimal snap-limited
+    law at peak acceleration ``A`` has only its snap limit active: snap
+    ``+s, -s, +s, -s`` switching at ``t_1 = (1 - 1/sqrt2) T/2``, ``T/2``,
+    ``T - t_1`` with ``T = 2 (24 D/s)^{1/4}``; its peak acceleration is
+    ``s t_1^2`` and its peak jerk ``s (sqrt2 - 1) T/2``, so the increase is
+    ``sqrt(24) (1 - 1/sqrt2) - 1 = 2 sqrt6 - 2 sqrt3 - 1``.
     """
     distance = check_positive("distance", distance)
     a_max = check_positive("a_max", a_max)
@@ -571,10 +603,12 @@ def move_time_increase(
         jerk_pool["j_max"] = math.sqrt(2.0 * a_max**3 / distance)
         notes["jerk_limited"] = "upper bound: triangular acceleration"
     if j_max is None or s_max is None:
-        # triangular acceleration and jerk: w3 = w4 = w, w2 = 2w, w1 = 4w, D = 8 A w^2
-        w = math.sqrt(distance / (8.0 * a_max))
-        snap_pool.update(j_max=a_max / w, s_max=a_max / w**2)
-        notes["snap_limited"] = "upper bound: triangular acceleration and jerk"
+        # snap limit alone: A = s t1^2 with t1 = (1 - 1/sqrt2) h, h = (24 D/s)^(1/4),
+        # so s = A^2 / (24 D (1 - 1/sqrt2)^4); the jerk limit is its peak s h (sqrt2 - 1)
+        s = a_max**2 / (24.0 * distance * (1.0 - 1.0 / math.sqrt(2.0)) ** 4)
+        half = (24.0 * distance / s) ** 0.25
+        snap_pool.update(j_max=s * half * (math.sqrt(2.0) - 1.0), s_max=s)
+        notes["snap_limited"] = "upper bound: only the snap limit active"
     reference = bang_bang_acceleration(distance, a_max=a_max).duration
     rows = []
     for spec in LAWS.values():

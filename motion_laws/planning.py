@@ -242,6 +242,8 @@ def plan_jerk_limited(
     return CascadePlan(distance=d, widths=np.stack(widths, axis=-1))
 
 
-from ._snap import plan_snap_limited  # noqa: E402  (the snap solver lives in its own module)
+# the snap solvers live in their own modules, which use the helpers above
+from ._snap import plan_snap_cascade  # noqa: E402
+from ._snap_optimal import SnapPlan, plan_snap_limited  # noqa: E402
 
-__all__ += ["plan_snap_limited"]
+__all__ += ["SnapPlan", "plan_snap_cascade", "plan_snap_limited"]

@@ -660,7 +660,10 @@ def simulate(
     if settle_periods < 0:
         raise ParameterError(f"settle_periods must be >= 0, got {settle_periods!r}")
     dt = mode.period / samples_per_period
-    n = math.ceil((law.duration + settle_periods * mode.period) / dt)
+    end = law.duration + settle_periods * mode.period
+    n = math.ceil(end / dt)
+    if n * dt < end:  # the quotient rounded down: the grid must reach the end of the move
+        n += 1
     timepts = np.arange(n + 1) * dt
     x_ref = law.evaluate(timepts)
     sys = system.error_ss if isinstance(system, TwoMassAxis) else system.load_ss

@@ -446,10 +446,10 @@ def report(tmp_path_factory):
     return result, cwd / "motion-laws-report", elapsed
 
 
-def test_report_runs_on_the_defaults_within_a_minute(report):
-    result, _, elapsed = report
+def test_report_runs_on_the_defaults(report):
+    # its run time is measured in benchmarks/test_bench_cli.py
+    result, _, _ = report
     assert result.returncode == 0, result.stderr
-    assert elapsed < 60.0
     assert "Report written to motion-laws-report" in result.stdout
     for name in LAWS:
         assert name in result.stdout  # the headline table

@@ -374,20 +374,43 @@ def _max_abs_second_derivative(position: Polynomial) -> float:
     return max(abs(second(s)) for s in candidates)
 
 
+def _snap_only_increase() -> float:
+    """Table 1's upper end for the time-optimal snap-limited law, by direct integration.
+
+    With only the snap limit active the time-optimal rest-to-rest move is snap
+    ``+s, -s, +s, -s`` (three switchings, Pontryagin) at ``t1, T/2, T - t1`` with
+    ``t1 = (1 - 1/sqrt2) T/2`` (the value that brings jerk, acceleration and velocity
+    back to rest). Integrate it piecewise with exact polynomials (s = 1, T = 2) and
+    compare with bang-bang acceleration at the same distance and peak acceleration.
+    """
+    t1 = 1.0 - 1.0 / math.sqrt(2.0)
+    phases = [(t1, 1.0), (1.0 - t1, -1.0), (1.0 - t1, 1.0), (t1, -1.0)]
+    state = [0.0, 0.0, 0.0, 0.0]  # position, velocity, acceleration, jerk
+    a_peak = 0.0
+    for h, snap in phases:
+        local = Polynomial([*(c / math.factorial(k) for k, c in enumerate(state)), snap / 24.0])
+        acc = local.deriv(2)
+        for u in [0.0, h, *(r.real for r in acc.deriv().roots() if 0 < r.real < h)]:
+            a_peak = max(a_peak, abs(acc(u)))
+        state = [local.deriv(k)(h) for k in range(4)]
+    assert max(abs(state[1]), abs(state[2]), abs(state[3])) < 1e-14  # at rest
+    return 2.0 / (2.0 * math.sqrt(state[0] / a_peak)) - 1.0
+
+
 MINIMUM_JERK = Polynomial([0, 0, 0, 10, -15, 6])
 MINIMUM_SNAP = Polynomial([0, 0, 0, 0, 35, -84, 70, -20])
 TABLE_1 = {
     # law: duration / bang-bang duration - 1, at equal distance and peak acceleration
     "bang_bang_acceleration": 0.0,
     "jerk_limited": math.sqrt(2.0) - 1.0,  # triangular acceleration
-    "snap_limited": math.sqrt(2.0) - 1.0,  # triangular acceleration and jerk
+    "snap_limited": _snap_only_increase(),  # only the snap limit active (paper: +44 %)
     "sine_acceleration": math.sqrt(2.0 * math.pi) / 2.0 - 1.0,
     "sine_squared_acceleration": math.sqrt(2.0) - 1.0,
     "minimum_jerk": math.sqrt(10.0 / math.sqrt(3.0)) / 2.0 - 1.0,
     "minimum_snap": math.sqrt(_max_abs_second_derivative(MINIMUM_SNAP)) / 2.0 - 1.0,
 }
 TABLE_1_PERCENT = {
-    "bang_bang_acceleration": 0.0, "jerk_limited": 41.4, "snap_limited": 41.4,
+    "bang_bang_acceleration": 0.0, "jerk_limited": 41.4, "snap_limited": 43.5,
     "sine_acceleration": 25.3, "sine_squared_acceleration": 41.4, "minimum_jerk": 20.1,
     "minimum_snap": 37.1,
 }

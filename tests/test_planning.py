@@ -24,13 +24,14 @@ from motion_laws import (
     law_from_plan,
     plan_bang_bang_acceleration,
     plan_jerk_limited,
-    plan_snap_limited,
+    plan_snap_cascade,
 )
 
 PLANNERS = {
     "bang_bang_acceleration": (plan_bang_bang_acceleration, ("a_max",)),
     "jerk_limited": (plan_jerk_limited, ("a_max", "j_max")),
-    "snap_limited": (plan_snap_limited, ("a_max", "j_max", "s_max")),
+    # the box cascade (the time-optimal snap plan has its own tests in test_snap_optimal)
+    "snap_limited": (plan_snap_cascade, ("a_max", "j_max", "s_max")),
 }
 RANGES = {"a_max": (-2, 4), "j_max": (-1, 5), "s_max": (0, 6), "v_max": (-3, 3)}
 
@@ -190,7 +191,10 @@ def test_law_from_plan_matches_the_plan(name, with_v, rng):
     for i in range(200):
         kwargs = scalar_kwargs(batch, i, with_v)
         plan = planner(float(batch["distance"][i]), **kwargs)
-        law = ml.LAWS[name].function(float(batch["distance"][i]), **kwargs)
+        if name == "snap_limited":  # the registry's snap law is the time-optimal one
+            law = law_from_plan(name, plan, kwargs)
+        else:
+            law = ml.LAWS[name].function(float(batch["distance"][i]), **kwargs)
         assert law.duration == pytest.approx(float(plan.duration), rel=1e-14)
         for order in range(1, plan.order + 1):
             assert law.peaks[order] == pytest.approx(float(plan.peak(order)), rel=1e-12)
@@ -214,7 +218,7 @@ def test_law_from_plan_rejects_unordered_widths():
 
 
 def test_law_from_plan_of_zero_move():
-    plan = plan_snap_limited(-0.0, a_max=1.0, j_max=1.0, s_max=1.0)
+    plan = plan_snap_cascade(-0.0, a_max=1.0, j_max=1.0, s_max=1.0)
     law = law_from_plan("snap_limited", plan, {})
     assert law.duration == 0.0
     assert law.n_segments == 0

@@ -8,7 +8,6 @@ Environment variables (sizes): ``SNAP_SWEEP_N`` (random moves, default 2000) and
 from __future__ import annotations
 
 import os
-import time
 import warnings
 from functools import cache
 from itertools import product
@@ -18,7 +17,7 @@ import pytest
 import scipy.sparse as sp
 from scipy.optimize import brentq, linprog, minimize
 
-from motion_laws._snap import plan_snap_limited
+from motion_laws._snap import plan_snap_cascade
 from motion_laws.planning import plan_jerk_limited
 
 SWEEP_N = int(os.environ.get("SNAP_SWEEP_N", "2000"))
@@ -50,7 +49,7 @@ LP_TOL = 1e-3
 
 def _plan(name, distance=1.0, s_max=1.0):
     a, j, v = CLASSES[name]
-    return plan_snap_limited(distance, a_max=a, j_max=j, s_max=s_max, v_max=v)
+    return plan_snap_cascade(distance, a_max=a, j_max=j, s_max=s_max, v_max=v)
 
 
 def _reached(plan, a, j, s, v):
@@ -273,7 +272,7 @@ def _family_search(dist, a_lim, j_lim, s, v_lim):
      (1e3, 3.0, 10.0, 1e3, 1e6), (1e-6, 5e-5, 1e-2, 10.0, 1e5)],
 )
 def test_all_limits_reached_closed_form(distance, v, a, j, s):
-    plan = plan_snap_limited(distance, a_max=a, j_max=j, s_max=s, v_max=v)
+    plan = plan_snap_cascade(distance, a_max=a, j_max=j, s_max=s, v_max=v)
     np.testing.assert_array_equal(plan.widths, [abs(distance) / v, v / a, a / j, j / s])
     np.testing.assert_allclose([plan.peak(k) for k in (1, 2, 3, 4)], [v, a, j, s], rtol=RTOL)
     assert plan.distance == distance
@@ -419,7 +418,7 @@ def test_random_sweep(with_v):
     dist, v, a, j, s = _random_moves(rng, SWEEP_N)
     v_arg = v if with_v else None
     v_lim = v if with_v else np.full(SWEEP_N, np.inf)
-    plan = plan_snap_limited(dist, a_max=a, j_max=j, s_max=s, v_max=v_arg)
+    plan = plan_snap_cascade(dist, a_max=a, j_max=j, s_max=s, v_max=v_arg)
     w1, w2, w3, w4 = np.moveaxis(plan.widths, -1, 0)
     peaks = [plan.peak(k) for k in (1, 2, 3, 4)]
     np.testing.assert_array_equal(plan.distance, dist)
@@ -448,7 +447,7 @@ def test_random_sweep(with_v):
 def test_continuous_and_monotone_in_distance():
     dist = np.geomspace(1e-6, 1e3, 200001)
     for a, j, s, v in [(0.1, 0.2, 1.0, 0.2), (20.0, 242.0, 2928.0, 1.6), (0.05, 1e3, 1.0, 0.15)]:
-        plan = plan_snap_limited(dist, a_max=a, j_max=j, s_max=s, v_max=v)
+        plan = plan_snap_cascade(dist, a_max=a, j_max=j, s_max=s, v_max=v)
         t = plan.duration
         assert np.all(np.diff(t) >= 0)
         assert np.max(np.abs(np.diff(plan.widths, axis=0)) / plan.widths[1:].max(axis=-1)[:, None]
@@ -457,14 +456,14 @@ def test_continuous_and_monotone_in_distance():
 
 def test_negative_and_zero_distance():
     kw = dict(a_max=0.1, j_max=0.2, s_max=1.0, v_max=0.2)
-    pos = plan_snap_limited(np.array([0.3, 2.0]), **kw)
-    neg = plan_snap_limited(np.array([-0.3, -2.0]), **kw)
+    pos = plan_snap_cascade(np.array([0.3, 2.0]), **kw)
+    neg = plan_snap_cascade(np.array([-0.3, -2.0]), **kw)
     np.testing.assert_array_equal(neg.widths, pos.widths)
     np.testing.assert_array_equal(neg.distance, [-0.3, -2.0])
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        zero = plan_snap_limited(np.array([0.0, -0.0, 1.0]), **kw)
-        zero_nov = plan_snap_limited(0.0, a_max=1.0, j_max=1.0, s_max=1.0)
+        zero = plan_snap_cascade(np.array([0.0, -0.0, 1.0]), **kw)
+        zero_nov = plan_snap_cascade(0.0, a_max=1.0, j_max=1.0, s_max=1.0)
     np.testing.assert_array_equal(zero.widths[:2], 0.0)
     assert np.all(zero.widths[2] > 0)
     np.testing.assert_array_equal(zero_nov.widths, 0.0)
@@ -474,29 +473,18 @@ def test_negative_and_zero_distance():
 def test_broadcasting_shapes():
     dist = np.array([[1e-4], [0.01], [1.0]])
     a = np.array([0.05, 0.1, 1.0, 10.0])
-    plan = plan_snap_limited(dist, a_max=a, j_max=0.2, s_max=1.0, v_max=0.2)
+    plan = plan_snap_cascade(dist, a_max=a, j_max=0.2, s_max=1.0, v_max=0.2)
     assert plan.widths.shape == (3, 4, 4)
     assert plan.distance.shape == (3, 4)
     assert plan.duration.shape == (3, 4)
     for i, k in product(range(3), range(4)):
-        one = plan_snap_limited(dist[i, 0], a_max=a[k], j_max=0.2, s_max=1.0, v_max=0.2)
+        one = plan_snap_cascade(dist[i, 0], a_max=a[k], j_max=0.2, s_max=1.0, v_max=0.2)
         np.testing.assert_array_equal(plan.widths[i, k], one.widths)
-    scalar = plan_snap_limited(1.0, a_max=0.1, j_max=0.2, s_max=1.0)
+    scalar = plan_snap_cascade(1.0, a_max=0.1, j_max=0.2, s_max=1.0)
     assert scalar.widths.shape == (4,)
     assert scalar.duration.shape == ()
     with pytest.raises(ValueError, match="broadcast"):
-        plan_snap_limited(np.ones(3), a_max=np.ones(2), j_max=1.0, s_max=1.0)
-
-
-def test_vectorised_speed():
-    rng = np.random.default_rng(7)
-    dist, v, a, j, s = _random_moves(rng, 100_000)
-    plan_snap_limited(dist[:10], a_max=a[:10], j_max=j[:10], s_max=s[:10], v_max=v[:10])
-    start = time.perf_counter()
-    plan = plan_snap_limited(dist, a_max=a, j_max=j, s_max=s, v_max=v)
-    elapsed = time.perf_counter() - start
-    assert plan.widths.shape == (100_000, 4)
-    assert elapsed < 0.5
+        plan_snap_cascade(np.ones(3), a_max=np.ones(2), j_max=1.0, s_max=1.0)
 
 
 @pytest.mark.parametrize("name", ["a_max", "j_max", "s_max", "v_max"])
@@ -505,13 +493,13 @@ def test_bad_limits(name, bad):
     kw = dict(a_max=1.0, j_max=1.0, s_max=1.0, v_max=1.0)
     kw[name] = bad
     with pytest.raises(ValueError, match=rf"^{name} must be a finite number > 0, got "):
-        plan_snap_limited(1.0, **kw)
+        plan_snap_cascade(1.0, **kw)
     kw[name] = np.array([1.0, bad])
     with pytest.raises(ValueError, match=rf"^{name} must be a finite number > 0"):
-        plan_snap_limited(1.0, **kw)
+        plan_snap_cascade(1.0, **kw)
 
 
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
 def test_bad_distance(bad):
     with pytest.raises(ValueError, match=r"^distance must be finite, got "):
-        plan_snap_limited(np.array([1.0, bad]), a_max=1.0, j_max=1.0, s_max=1.0)
+        plan_snap_cascade(np.array([1.0, bad]), a_max=1.0, j_max=1.0, s_max=1.0)

@@ -137,10 +137,9 @@ def random_bang_bang_cases(rng: np.random.Generator, n: int):
             ml.jerk_limited(distance, a_max=a, j_max=j, v_max=v_max),
             ml.plan_jerk_limited(distance, a_max=a, j_max=j, v_max=v_max),
         )
-        yield (
-            ml.snap_limited(distance, a_max=a, j_max=j, s_max=s, v_max=v_max),
-            ml.plan_snap_limited(distance, a_max=a, j_max=j, s_max=s, v_max=v_max),
-        )
+        # the snap-limited box cascade (the time-optimal snap law is one only with a cruise)
+        cascade = ml.plan_snap_cascade(distance, a_max=a, j_max=j, s_max=s, v_max=v_max)
+        yield ml.law_from_plan("snap_limited", cascade, {}), cascade
 
 
 def test_moving_average_product_random():
