@@ -1,6 +1,6 @@
 """Speed of planning, building and sampling, against Ruckig in the same run.
 
-Only ratios of two timings taken in the same session are asserted: the two sides are
+Only ratios of two timings taken in the same run are asserted: the two sides are
 timed in alternation, a few rounds each, and the best round of each side is compared
 (the least disturbed by other load on the machine); medians and worst cases are
 printed (``-s``) and stored in the benchmark's ``extra_info``. The ``benchmark``
