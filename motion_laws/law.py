@@ -628,6 +628,12 @@ class Law:
         if not harmonic:
             if poly.size == 0:
                 return 0.0
+            # |p| and |-p| peak alike: fix the sign (and turn -0.0 into 0.0) so that a
+            # mirrored law's roots, and so its peaks, are the same to the last bit
+            nonzero = np.flatnonzero(poly)
+            if nonzero.size and poly[nonzero[0]] < 0:
+                poly = -poly
+            poly = poly + 0.0
             candidates = [0.0, h]
             if poly.size > 2:
                 deriv = np.polyder(poly)
