@@ -28,11 +28,10 @@ import timeit
 
 import numpy as np
 import pytest
+import ruckig  # the peer oracle, installed by the test extra
 
 import motion_laws as ml
 from motion_laws import LAWS, plan_jerk_limited
-
-ruckig = pytest.importorskip("ruckig")
 
 POOL = {"a_max": 20.0, "j_max": 242.0, "s_max": 5000.0, "v_max": 100 / 60}
 N_PLAN = 10**5

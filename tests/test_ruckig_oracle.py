@@ -28,11 +28,10 @@ import math
 
 import numpy as np
 import pytest
+import ruckig  # the peer oracle, installed by the test extra
 
 import motion_laws as ml
 from motion_laws import plan_jerk_limited
-
-ruckig = pytest.importorskip("ruckig")
 
 RTOL_DURATION = 1e-9
 RTOL_STATE = 1e-11
