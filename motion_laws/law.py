@@ -446,6 +446,19 @@ class Law:
         """Value held from ``T_f`` on by the derivative of ``order``."""
         return self.distance if order == 0 else 0.0
 
+    def derivative_coeffs(self, order: int) -> np.ndarray:
+        """Polynomial coefficients of the derivative ``order`` on every segment.
+
+        Returns an array of shape ``(k - order, m)`` in the layout of ``coeffs``
+        (local power basis, highest power first): power ``p`` of the position
+        contributes ``p! / (p - order)!`` times its coefficient. The harmonic term,
+        if any, is not included.
+        """
+        order = _check_order(order)
+        k = self.coeffs.shape[0]
+        factors = np.array([math.perm(k - 1 - j, order) for j in range(k - order)], dtype=float)
+        return self.coeffs[: max(k - order, 0)] * factors[:, None]
+
     @cached_property
     def _tables(self) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         """Evaluation tables with a rest column before 0 and a final-state column.
@@ -618,10 +631,7 @@ class Law:
     def _segment_extremum(self, i: int, order: int) -> float:
         """Max of ``|derivative order|`` over segment ``i`` (closed interval)."""
         h = float(self.durations[i])
-        k = self.coeffs.shape[0]
-        poly = np.array(
-            [self.coeffs[j, i] * math.perm(k - 1 - j, order) for j in range(k - order)]
-        )
+        poly = self.derivative_coeffs(order)[:, i]
         harmonic = self.harmonic is not None and self.harmonic[0, i] != 0.0 and (
             self.harmonic[1, i] != 0.0 or self.harmonic[2, i] != 0.0
         )
@@ -673,14 +683,12 @@ class Law:
         if self.n_segments == 0:
             return 0.0
         # left limits: each segment's own expression at the end of its exact duration
-        k = self.coeffs.shape[0]
         h = self.durations
+        rows = self.derivative_coeffs(order)
         left = np.zeros(self.n_segments)
-        for j in range(k - order):
-            left = left * h + self.coeffs[j] * math.perm(k - 1 - j, order)
-        right = np.zeros(self.n_segments)
-        if order < k:
-            right = self.coeffs[k - 1 - order] * math.factorial(order)
+        for row in rows:
+            left = left * h + row
+        right = rows[-1] if rows.size else np.zeros(self.n_segments)
         if self.harmonic is not None:
             w, hc, hs = self.harmonic
             ph = order * math.pi / 2

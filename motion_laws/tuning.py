@@ -35,7 +35,7 @@ from .axis import FlexibleMode
 from .law import Law, Segment
 from .laws import LAWS, bang_bang_acceleration, jerk_limited
 from .shapers import SHAPERS, Shaper, damped_box
-from .vibration import vibration_graph
+from .vibration import _check_law, vibration_graph
 
 __all__ = [
     "StepDecomposition",
@@ -60,9 +60,8 @@ def _derivative_piece(law: Law, j: int, order: int, offset: float) -> tuple[np.n
     Returns ascending polynomial coefficients in the new local time and the
     harmonic ``(W, hc, hs)`` of that derivative, also re-phased.
     """
-    k = law.coeffs.shape[0]
-    descending = [law.coeffs[i, j] * math.perm(k - 1 - i, order) for i in range(k - order)]
-    poly = Polynomial(descending[::-1] or [0.0])
+    descending = law.derivative_coeffs(order)[:, j]
+    poly = Polynomial(descending[::-1] if descending.size else [0.0])
     if offset:
         poly = poly(Polynomial([offset, 1.0]))
     harmonic = (0.0, 0.0, 0.0)
@@ -127,8 +126,7 @@ def shape(law: Law, shaper: Shaper) -> Law:
     integrated exactly). A box of width ``w``: ``x_s'' = (v(t) - v(t - w)) / w``.
     The residual transform is multiplied by the shaper's ``F(p)``.
     """
-    if not isinstance(law, Law):
-        raise ParameterError(f"law must be a motion_laws.Law, got {type(law).__name__}")
+    law = _check_law(law)
     if not isinstance(shaper, Shaper):
         raise ParameterError(f"shaper must be a motion_laws.shapers.Shaper, got {shaper!r}")
     if law.n_segments == 0:

@@ -110,13 +110,8 @@ class Vibration:
 def _acceleration(law: Law) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """Segment lengths, ascending local acceleration coefficients, harmonic (W, ac, as)."""
     h = np.diff(law.breaks)
-    k = law.coeffs.shape[0]
-    ascending = law.coeffs[::-1].T  # (m, k): power p in column p
-    if k <= 2:
-        poly = np.zeros((law.n_segments, 1))
-    else:
-        p = np.arange(2, k)
-        poly = ascending[:, 2:] * (p * (p - 1))
+    rows = law.derivative_coeffs(2)
+    poly = rows[::-1].T if rows.size else np.zeros((law.n_segments, 1))  # power p in column p
     harmonic = None
     if law.harmonic is not None:
         w, hc, hs = law.harmonic
