@@ -109,7 +109,7 @@ class Vibration:
 
 def _acceleration(law: Law) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """Segment lengths, ascending local acceleration coefficients, harmonic (W, ac, as)."""
-    h = np.diff(law.breaks)
+    h = law.durations  # exact: breaks[i + 1] - breaks[i] may be rounded down
     rows = law.derivative_coeffs(2)
     poly = rows[::-1].T if rows.size else np.zeros((law.n_segments, 1))  # power p in column p
     harmonic = None
