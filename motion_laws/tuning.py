@@ -30,7 +30,7 @@ import numpy as np
 import pandas as pd
 from numpy.polynomial import Polynomial
 
-from ._validation import ParameterError, check_in_range, check_positive
+from ._validation import ParameterError, _as_float_array, check_in_range, check_positive
 from .axis import FlexibleMode
 from .law import Law, Segment
 from .laws import LAWS, bang_bang_acceleration, jerk_limited
@@ -298,9 +298,7 @@ def solve_amplitudes(
         raise ParameterError(f"times must be increasing from 0, got {times!r}")
     if not 2 <= order <= 4:
         raise ParameterError(f"order must be 2, 3 or 4, got {order!r}")
-    distance = float(check_positive("distance", abs(float(distance)))) * math.copysign(
-        1.0, float(distance)
-    )
+    distance = _check_move_distance(distance)
     modes = [_check_mode(m) for m in modes]
     t_end = times[-1]
     tau = times / t_end  # heights scale as a_i = A_i t_end^n
@@ -408,6 +406,13 @@ def solve_jerk_switching(
 
 
 # --------------------------------------------------------------------------- tuned laws
+def _check_move_distance(distance: object) -> float:
+    """A signed distance (m) whose magnitude is finite and > 0."""
+    value = float(_as_float_array("distance", distance))
+    check_positive("distance", abs(value))
+    return value
+
+
 def _check_mode(mode: object) -> FlexibleMode:
     if not isinstance(mode, FlexibleMode):
         raise ParameterError(f"mode must be a FlexibleMode, got {type(mode).__name__}")
@@ -737,9 +742,7 @@ def recommend(
     per candidate. The error after the move is the free vibration (eqs. 4-5).
     """
     mode = _check_mode(mode)
-    distance = float(check_positive("distance", abs(float(distance)))) * math.copysign(
-        1.0, float(distance)
-    )
+    distance = _check_move_distance(distance)
     tolerance = check_positive("tolerance", tolerance)
     u = check_in_range("frequency_uncertainty", frequency_uncertainty, 0.0, 1.0)
     if (
