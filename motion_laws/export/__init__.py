@@ -39,7 +39,15 @@ from .quantize import (
     quantize,
     shaper_digitization,
 )
-from .stream import Setpoints, executed_law, read_stream, setpoints, stream_residuals, write_stream
+from .stream import (
+    Setpoints,
+    executed_law,
+    read_stream,
+    setpoints,
+    stream_residual,
+    stream_residuals,
+    write_stream,
+)
 
 __all__ = [
     "KLIPPER_SHAPERS",
@@ -61,6 +69,7 @@ __all__ = [
     "rrf_command",
     "setpoints",
     "shaper_digitization",
+    "stream_residual",
     "stream_residuals",
     "write_stream",
 ]
