@@ -556,6 +556,7 @@ def test_plot_spectrum():
     import matplotlib.figure
 
     from motion_laws import plotting
+    from motion_laws.plotting._common import law_title
 
     mode = FlexibleMode(12.1, 0.05)
     f = np.geomspace(0.1, 1000.0, 400)
@@ -563,7 +564,7 @@ def test_plot_spectrum():
     assert isinstance(fig, matplotlib.figure.Figure)
     (axis,) = fig.axes
     lines = [line for line in axis.get_lines() if line.get_label() in
-             {plotting._title(n) for n in BENCH_LAWS}]
+             {law_title(n) for n in BENCH_LAWS}]
     assert len(lines) == len(BENCH_LAWS)
     x, y = lines[0].get_data()
     np.testing.assert_allclose(x, f)

@@ -115,8 +115,10 @@ def check_readable(fig, n_axes, *, shared_x=False):
 def test_only_plotting_imports_matplotlib():
     paths = sorted(PACKAGE.rglob("*.py"))
     assert any(p.parent != PACKAGE for p in paths)  # the subpackages are read too
+    plotting = PACKAGE / "plotting"
+    assert any(p.parent == plotting for p in paths)
     for path in paths:
-        if path.name == "plotting.py":
+        if path.parent == plotting:
             continue
         tree = ast.parse(path.read_text(encoding="utf-8"))
         for node in ast.walk(tree):
