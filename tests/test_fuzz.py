@@ -412,7 +412,7 @@ def _tuning_cases() -> list[Case]:
         Case("recommend", tuning.recommend,
              {**base, "tolerance": 1e-5, "frequency_uncertainty": 0.1, "n_frequencies": 5,
               "n_dampings": 3, "j_max": 242.0, "s_max": 3000.0},
-             {**law_params, "distance": MOVE, "tolerance": LIMIT,
+             {**law_params, "distance": Param("move_distance", array=True), "tolerance": LIMIT,
               "frequency_uncertainty": Param("damping", optional=True),
               "n_frequencies": Param("integer", minimum=3),
               "n_dampings": Param("integer", minimum=2), "j_max": V_MAX, "s_max": V_MAX}),

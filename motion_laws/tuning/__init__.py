@@ -20,8 +20,10 @@
   (by default +-10 % and half to twice the nominal damping).
 
 The subpackage has one module per job: :mod:`~motion_laws.tuning.convolution`
-(:func:`shape`), :mod:`~motion_laws.tuning.tuned` (eqs. 19-21 and the tuned laws)
-and :mod:`~motion_laws.tuning.ranking` (the tables and :func:`recommend`).
+(:func:`shape`), :mod:`~motion_laws.tuning.tuned` (eqs. 19-21 and the tuned laws),
+:mod:`~motion_laws.tuning.batch` (every candidate over many distances at once, in
+closed form: what :func:`recommend` ranks when given an array of distances) and
+:mod:`~motion_laws.tuning.ranking` (the tables and :func:`recommend`).
 """
 
 from .convolution import shape

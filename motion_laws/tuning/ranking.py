@@ -10,9 +10,12 @@ import pandas as pd
 from .._validation import (
     ParameterError,
     ParameterTypeError,
+    as_float_array,
+    check_distance,
     check_in_range,
     check_instance,
     check_limit,
+    check_positive,
 )
 from ..axis import FlexibleMode
 from ..identify import Identification
@@ -20,6 +23,7 @@ from ..law import Law
 from ..laws import LAWS, REFERENCE_LAW, jerk_limited
 from ..shapers import SHAPERS
 from ..vibration import damping_blocks, residual_vibration, settling_time
+from .batch import candidate_columns
 from .convolution import shape
 from .tuned import (
     check_mode,
@@ -322,7 +326,7 @@ def optimal_candidates(
 
 
 def recommend(
-    distance: float,
+    distance: float | Sequence[float] | np.ndarray,
     mode: FlexibleMode | Identification,
     *,
     a_max: float,
@@ -341,8 +345,10 @@ def recommend(
 
     Parameters
     ----------
-    distance : float
-        Move distance (m), != 0.
+    distance : float or 1-d array_like of float
+        Move distance (m), != 0; a sequence or 1-d array ranks every move at once
+        (one table with a ``distance`` column, below), far faster than one call
+        per move.
     mode : FlexibleMode or Identification
         The nominal mode; tuned and shaped laws are designed for it. An
         identification result stands for its dominant mode and brings its
@@ -383,7 +389,8 @@ def recommend(
     candidates : mapping, optional
         ``candidate -> (kind, law)`` already built by :func:`candidate_laws` for
         this move, mode and limits (so that a caller that shows them does not
-        build them twice); default: built here.
+        build them twice); default: built here. Refused with an array of
+        distances (they are the laws of one move).
     optimal : bool
         Also rank the minimum-time vibration-free moves of
         :func:`motion_laws.optimal.vibration_free` (kind ``"optimal"``):
@@ -395,7 +402,8 @@ def recommend(
         ``[f (1 - u), f (1 + u)]`` at the mode's damping, under ``a_max`` and
         ``v_max``. Off by default: each is a sequence of linear programs, about 0.2 s
         for one mode and 2 s for a band, where the rest of the ranking takes about
-        0.2 s.
+        0.2 s. With an array of distances, each move is ranked by its own call
+        (the linear programs dominate: no speed-up).
 
     Returns
     -------
@@ -412,39 +420,51 @@ def recommend(
         ``frequency_uncertainty``, ``frequency``, ``damping_ratio``,
         ``damping_range``, ``damping_ratios`` (those checked) and ``distance``.
 
+        With an array of distances: the column ``distance`` (m) first, then the
+        columns above; one block of rows per move, the blocks by increasing
+        distance (equal distances in the order given), each block sorted as for
+        one move and equal to the table of ``recommend(distance[i], ...)`` to
+        1e-12 relative (residuals relative to ``|D|``; candidates whose keys agree
+        to rounding may come in either order). ``table.attrs`` holds the same
+        keys with ``distances`` (the tuple of the moves, in the order of the
+        blocks) in place of ``distance``.
+
     Notes
     -----
     The paper's trade-off between move time and accuracy turned into one number
     per candidate. The error after the move is the free vibration (eqs. 4-5).
     Ties (two candidates that never settle) are broken by the worst residual,
     then by the move time.
+
+    Many moves are ranked without building a law per move
+    (:func:`motion_laws.tuning.batch.candidate_columns`, docs/theory.md §12):
+    the bang-bang families come from the vectorised planners, a shaped or tuned
+    law leaves its base law's residual times the shaper's residual fraction, a
+    smooth law is one shape scaled in time, or its halves around a cruise.
     """
     source, mode = mode, check_mode(mode)
-    distance = check_move_distance(distance)
+    many = _distances(distance)
     tolerance = check_limit("tolerance", tolerance, scalar=True)
-    if frequency_uncertainty is None:
-        u = 0.0 if isinstance(source, Identification) else ROBUST_FREQUENCY_UNCERTAINTY
-    else:
-        u = check_in_range("frequency_uncertainty", frequency_uncertainty, 0.0, 1.0,
-                           scalar=True)
-    n_frequencies = _check_count("n_frequencies", n_frequencies, 3, odd=True)
-    n_dampings = _check_count("n_dampings", n_dampings, 2)
-    if damping_range is not None:
-        if not isinstance(damping_range, (tuple, list)) or len(damping_range) != 2:
-            raise ParameterError(
-                f"damping_range must be a pair (low, high), got {damping_range!r}")
-        z_lo, z_hi = (float(check_in_range("damping_range", z, 0.0, 1.0))
-                      for z in damping_range)
-        if z_lo > z_hi:
-            raise ParameterError(f"damping_range must have low <= high, got {damping_range!r}")
-    elif isinstance(source, Identification):
-        z_lo, z_hi = (float(z) for z in source.damping_ratio_interval)
-    else:
-        z_lo, z_hi = robust_damping_range(mode.damping_ratio)
-    if isinstance(source, Identification):
-        u = min(max(u, source.frequency_uncertainty), 0.999)
+    u, (z_lo, z_hi), dampings = _robust_band(
+        source, mode, frequency_uncertainty, damping_range, n_frequencies, n_dampings)
     if not isinstance(optimal, (bool, np.bool_)):
         raise ParameterError(f"optimal must be True or False, got {optimal!r}")
+    if many is not None:
+        if candidates is not None:
+            raise ParameterError(
+                "candidates are the laws of one move: with an array of distances leave "
+                "candidates out (they are built for every distance)")
+        if optimal:  # linear programs per move: the single calls, one after the other
+            tables = [recommend(float(d), source, tolerance=tolerance, frequency_uncertainty=u,
+                                damping_range=damping_range, n_frequencies=n_frequencies,
+                                n_dampings=n_dampings, optimal=True, a_max=a_max, v_max=v_max,
+                                j_max=j_max, s_max=s_max)
+                      for d in many]
+            return _many_table(many, tables, tolerance, u, mode, (z_lo, z_hi), dampings)
+        return _recommend_many(many, mode, tolerance, u, (z_lo, z_hi), dampings,
+                               n_frequencies, a_max=a_max, v_max=v_max, j_max=j_max,
+                               s_max=s_max)
+    distance = check_move_distance(distance)
     if candidates is None:
         candidates = candidate_laws(
             distance, mode, a_max=a_max, v_max=v_max, j_max=j_max, s_max=s_max
@@ -459,13 +479,7 @@ def recommend(
         candidates = {**candidates, **optimal_candidates(
             distance, mode, a_max=a_max, v_max=v_max, j_max=j_max, s_max=s_max,
             frequency_uncertainty=u, damping_range=(z_lo, z_hi), tolerance=tolerance)}
-    frequencies = mode.frequency * np.linspace(1.0 - u, 1.0 + u, n_frequencies if u else 1)
-    if damping_range is None and isinstance(source, Identification):
-        # an identification: the ends of its damping interval and its estimate
-        dampings = np.array(sorted({z_lo, mode.damping_ratio, z_hi}))
-    else:
-        dampings = np.linspace(z_lo, z_hi, n_dampings if z_hi > z_lo else 1)
-    f_grid, z_grid = (a.ravel() for a in np.meshgrid(frequencies, dampings, indexing="ij"))
+    f_grid, z_grid = _mode_grid(mode, u, n_frequencies, dampings)
     rows = []
     for name, (kind, law) in candidates.items():
         residual = residual_vibration(law, f_grid, z_grid)
@@ -487,10 +501,137 @@ def recommend(
     table = pd.DataFrame(rows).sort_values(
         ["time_to_tolerance", "residual", "duration"], ignore_index=True
     )
-    table.attrs.update(tolerance=tolerance, frequency_uncertainty=u, frequency=mode.frequency,
-                       damping_ratio=mode.damping_ratio, damping_range=(z_lo, z_hi),
-                       damping_ratios=tuple(float(z) for z in dampings),
-                       distance=distance)
+    table.attrs.update(_attrs(tolerance, u, mode, (z_lo, z_hi), dampings), distance=distance)
     return table
 
 
+def _distances(distance: object) -> np.ndarray | None:
+    """``None`` for one distance (checked later), else the checked 1-d array of them."""
+    values = as_float_array("distance", distance)
+    if values.ndim == 0:
+        return None
+    if values.ndim != 1 or values.size == 0:
+        raise ParameterError(
+            f"distance must be a number or a 1-d array of at least one distance, got an "
+            f"array of shape {values.shape}")
+    values = np.asarray(check_distance("distance", values), dtype=float)
+    check_positive("distance", np.abs(values))
+    return values
+
+
+def _robust_band(
+    source: object, mode: FlexibleMode, frequency_uncertainty: float | None,
+    damping_range: tuple[float, float] | None, n_frequencies: int, n_dampings: int,
+) -> tuple[float, tuple[float, float], np.ndarray]:
+    """The checked uncertainty ``u``, damping range and damping ratios of :func:`recommend`."""
+    if frequency_uncertainty is None:
+        u = 0.0 if isinstance(source, Identification) else ROBUST_FREQUENCY_UNCERTAINTY
+    else:
+        u = check_in_range("frequency_uncertainty", frequency_uncertainty, 0.0, 1.0,
+                           scalar=True)
+    _check_count("n_frequencies", n_frequencies, 3, odd=True)
+    _check_count("n_dampings", n_dampings, 2)
+    if damping_range is not None:
+        if not isinstance(damping_range, (tuple, list)) or len(damping_range) != 2:
+            raise ParameterError(
+                f"damping_range must be a pair (low, high), got {damping_range!r}")
+        z_lo, z_hi = (float(check_in_range("damping_range", z, 0.0, 1.0))
+                      for z in damping_range)
+        if z_lo > z_hi:
+            raise ParameterError(f"damping_range must have low <= high, got {damping_range!r}")
+    elif isinstance(source, Identification):
+        z_lo, z_hi = (float(z) for z in source.damping_ratio_interval)
+    else:
+        z_lo, z_hi = robust_damping_range(mode.damping_ratio)
+    if isinstance(source, Identification):
+        u = min(max(u, source.frequency_uncertainty), 0.999)
+    if damping_range is None and isinstance(source, Identification):
+        # an identification: the ends of its damping interval and its estimate
+        dampings = np.array(sorted({z_lo, mode.damping_ratio, z_hi}))
+    else:
+        dampings = np.linspace(z_lo, z_hi, n_dampings if z_hi > z_lo else 1)
+    return u, (z_lo, z_hi), dampings
+
+
+def _mode_grid(
+    mode: FlexibleMode, u: float, n_frequencies: int, dampings: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Every (frequency, damping ratio) pair the worst case is taken over, flat."""
+    frequencies = mode.frequency * np.linspace(1.0 - u, 1.0 + u, n_frequencies if u else 1)
+    f_grid, z_grid = (a.ravel() for a in np.meshgrid(frequencies, dampings, indexing="ij"))
+    return f_grid, z_grid
+
+
+def _attrs(
+    tolerance: float, u: float, mode: FlexibleMode, damping_range: tuple[float, float],
+    dampings: np.ndarray,
+) -> dict[str, object]:
+    return {"tolerance": tolerance, "frequency_uncertainty": u, "frequency": mode.frequency,
+            "damping_ratio": mode.damping_ratio, "damping_range": damping_range,
+            "damping_ratios": tuple(float(z) for z in dampings)}
+
+
+#: The columns of :func:`recommend`'s table, after ``distance`` for many moves.
+_COLUMNS = ("candidate", "kind", "duration", "peak_acceleration", "peak_jerk", "residual",
+            "settling_time", "time_to_tolerance")
+
+
+def _many_order(distance: np.ndarray) -> np.ndarray:
+    """The moves in the table's order: by distance, equal distances as given."""
+    return np.argsort(distance, kind="stable")
+
+
+def _many_table(
+    distance: np.ndarray, tables: list[pd.DataFrame], tolerance: float, u: float,
+    mode: FlexibleMode, damping_range: tuple[float, float], dampings: np.ndarray,
+) -> pd.DataFrame:
+    """One table of single-move tables (each sorted already), by distance."""
+    order = _many_order(distance)
+    table = pd.concat([tables[i].assign(distance=float(distance[i])) for i in order],
+                      ignore_index=True)[["distance", *_COLUMNS]]
+    table.attrs.update(_attrs(tolerance, u, mode, damping_range, dampings),
+                       distances=tuple(float(distance[i]) for i in order))
+    return table
+
+
+def _recommend_many(
+    distance: np.ndarray, mode: FlexibleMode, tolerance: float, u: float,
+    damping_range: tuple[float, float], dampings: np.ndarray, n_frequencies: int, *,
+    a_max: float, v_max: float | None, j_max: float | None, s_max: float | None,
+) -> pd.DataFrame:
+    """:func:`recommend` over many moves at once (:func:`.batch.candidate_columns`)."""
+    f_grid, z_grid = _mode_grid(mode, u, n_frequencies, dampings)
+    columns = candidate_columns(distance, mode, a_max=a_max, v_max=v_max, j_max=j_max,
+                                s_max=s_max, frequencies=f_grid, damping_ratios=z_grid)
+    names = list(columns)
+    stack = {key: np.stack([getattr(c, key) for c in columns.values()], axis=1)
+             for key in ("duration", "peak_acceleration", "peak_jerk")}  # (N, K)
+    residual = np.stack([c.residual.max(axis=1) for c in columns.values()], axis=1)
+    settling = np.stack([
+        settling_time(c.residual, tolerance, f_grid[None, :], z_grid[None, :]).max(axis=1)
+        for c in columns.values()], axis=1)
+    total = stack["duration"] + settling
+    n, k = total.shape
+    move = np.repeat(np.arange(n), k)
+    candidate = np.tile(np.arange(k), n)
+    rank = np.empty(n, dtype=int)
+    rank[_many_order(distance)] = np.arange(n)
+    # the last key is the primary one: by distance (equal ones as given), then as for
+    # one move (time to tolerance, residual, duration, the candidates' order)
+    order = np.lexsort((candidate, stack["duration"].ravel(), residual.ravel(), total.ravel(),
+                        rank[move]))
+    kinds = np.array([c.kind for c in columns.values()], dtype=object)
+    table = pd.DataFrame({
+        "distance": distance[move][order],
+        "candidate": np.array(names, dtype=object)[candidate][order],
+        "kind": kinds[candidate][order],
+        "duration": stack["duration"].ravel()[order],
+        "peak_acceleration": stack["peak_acceleration"].ravel()[order],
+        "peak_jerk": stack["peak_jerk"].ravel()[order],
+        "residual": residual.ravel()[order],
+        "settling_time": settling.ravel()[order],
+        "time_to_tolerance": total.ravel()[order],
+    })
+    table.attrs.update(_attrs(tolerance, u, mode, damping_range, dampings),
+                       distances=tuple(float(d) for d in distance[_many_order(distance)]))
+    return table

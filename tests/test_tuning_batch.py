@@ -1,0 +1,229 @@
+"""``recommend`` over many distances in one call, against the single calls.
+
+The independent truth of every row is the single call ``recommend(d, ...)``: it builds
+each candidate law and takes its residual on the exact path (``residual_vibration``)
+and its peaks from its own polynomials, where the batch uses closed forms
+(docs/theory.md, §12). Each row must equal it to 1e-12 relative: durations and peaks
+relative to themselves, residuals relative to ``|D|``, settling times (and so the times
+to tolerance) relative to the larger of the time to tolerance and the slowest decay
+time ``1 / (zeta omega)`` of the grid. A settling time is that decay time times
+``ln(R / tol)``: a relative rounding ``e`` of ``R`` moves it by ``e / (zeta omega)``,
+whatever its size, and the exact path itself rounds ``R`` by some 3e-14 on a move of
+10 um (against a 40-digit evaluation of the closed form, which the batch meets to
+4e-16).
+
+The seeded sweep draws signed distances from micrometres to metres, damped and
+undamped modes, with and without the frequency uncertainty, with and without a
+velocity limit, and an identification result. Its size per case is set by the
+environment variable ``MOTION_LAWS_BATCH_SWEEP`` (default 6 distances; each single
+call takes some 40 ms).
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from motion_laws import FlexibleMode, ParameterError
+from motion_laws.identify import Identification, ModeEstimate
+from motion_laws.shapers import SHAPERS, ShaperSpec, box, damped_box
+from motion_laws.tuning import candidate_laws, recommend
+from motion_laws.tuning.batch import candidate_columns
+
+SIZE = int(os.environ.get("MOTION_LAWS_BATCH_SWEEP", "6"))
+RTOL = 1e-12
+LIMITS = {"a_max": 20.0, "v_max": 100 / 60, "tolerance": 1e-5}
+IDENTIFIED = Identification(
+    (ModeEstimate(12.1, 0.04, (11.5, 12.7), (0.0, 0.09), 1.0),),
+    "free_decay", 0.0, 1.0, pd.DataFrame(),
+)
+
+
+def distances(seed: int, size: int = SIZE, low: float = -6.0, high: float = 0.3) -> np.ndarray:
+    """Signed distances log-uniform in ``[10^low, 10^high]`` m, both ends included."""
+    rng = np.random.default_rng(seed)
+    magnitudes = np.concatenate([[10.0**low, 10.0**high], 10.0 ** rng.uniform(low, high, size)])
+    return magnitudes * rng.choice([-1.0, 1.0], magnitudes.size)
+
+
+def decay_time(table: pd.DataFrame) -> float:
+    """The slowest decay ``1 / (zeta omega)`` over the damped modes of the grid (s)."""
+    u, f = table.attrs["frequency_uncertainty"], table.attrs["frequency"]
+    rates = [z * 2 * np.pi * f * (1 - u) for z in table.attrs["damping_ratios"] if z > 0]
+    return 1.0 / min(rates) if rates else 0.0
+
+
+def assert_sorted_as_one_move(block: pd.DataFrame, one: pd.DataFrame, distance: float) -> None:
+    """``block`` is in the order of the single call, but for candidates whose keys (time
+    to tolerance, residual, duration) agree to rounding, which may come in either order
+    (two shapers of the same worst residual on an undamped mode)."""
+    keys = one.set_index("candidate")
+    total = keys["time_to_tolerance"].to_numpy()
+    scales = (RTOL * max(total[np.isfinite(total)].max(initial=0.0), decay_time(one)),
+              RTOL * abs(distance),
+              RTOL * keys["duration"].max())
+    names = list(block["candidate"])
+    for a, b in itertools.pairwise(names):
+        for column, scale in zip(("time_to_tolerance", "residual", "duration"), scales,
+                                 strict=True):
+            x, y = keys.at[a, column], keys.at[b, column]
+            if x == y:
+                continue  # the next key decides
+            assert x < y or abs(x - y) <= scale, (distance, a, b, column, x, y)
+            break
+
+
+def assert_rows_equal(many: pd.DataFrame, singles: list[pd.DataFrame], d: np.ndarray) -> None:
+    """Every block of ``many`` equals the single call at its distance (module doc)."""
+    tau = decay_time(singles[0])
+    assert list(many.columns) == ["distance", *singles[0].columns]
+    order = np.argsort(d, kind="stable")
+    assert np.array_equal(many["distance"].to_numpy(),
+                          np.repeat(d[order], [len(singles[i]) for i in order]))
+    start = 0
+    for i in order:
+        one = singles[i]
+        block = many.iloc[start : start + len(one)].reset_index(drop=True)
+        start += len(one)
+        assert_sorted_as_one_move(block, one, float(d[i]))
+        block = block.set_index("candidate").loc[one["candidate"]].reset_index()
+        assert list(block["kind"]) == list(one["kind"])
+        for column in ("duration", "peak_acceleration", "peak_jerk"):
+            np.testing.assert_allclose(block[column], one[column], rtol=RTOL, atol=0,
+                                       err_msg=f"{column} at {d[i]!r}")
+        np.testing.assert_allclose(block["residual"], one["residual"], rtol=0,
+                                   atol=RTOL * abs(d[i]), err_msg=f"residual at {d[i]!r}")
+        for column in ("settling_time", "time_to_tolerance"):
+            ours, theirs = block[column].to_numpy(), one[column].to_numpy()
+            finite = np.isfinite(theirs)
+            assert np.array_equal(np.isfinite(ours), finite), (column, d[i])
+            scale = np.maximum(one["time_to_tolerance"].to_numpy()[finite], tau)
+            gap = np.abs(ours[finite] - theirs[finite])
+            assert np.all(gap <= RTOL * scale), (column, d[i])
+    assert start == len(many)
+
+
+CASES = {
+    "damped": (FlexibleMode(12.1, 0.05), {}),
+    "undamped": (FlexibleMode(12.1, 0.0), {}),
+    "nominal_only": (FlexibleMode(30.0, 0.02), {"frequency_uncertainty": 0.0}),
+    "no_velocity_limit": (FlexibleMode(5.0, 0.1), {"v_max": None, "n_frequencies": 7}),
+    "given_limits": (FlexibleMode(12.1, 0.03), {"j_max": 500.0, "s_max": 2e4,
+                                                "damping_range": (0.0, 0.06)}),
+    "identification": (IDENTIFIED, {}),
+}
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_every_row_equals_the_single_call(case):
+    mode, options = CASES[case]
+    d = distances(sum(map(ord, case)))
+    kwargs = {**LIMITS, **options}
+    many = recommend(d, mode, **kwargs)
+    singles = [recommend(float(x), mode, **kwargs) for x in d]
+    assert_rows_equal(many, singles, d)
+    assert many.attrs == {**{k: v for k, v in singles[0].attrs.items() if k != "distance"},
+                          "distances": tuple(float(x) for x in np.sort(d, kind="stable"))}
+
+
+def test_long_and_short_moves_every_closed_form():
+    """Cruise and no cruise for the smooth laws, the snap steps and their exact fallback
+    (a snap-limited move far shorter than the mode period), the shaped peaks with and
+    without an acceleration plateau: distances from 0.1 um to 30 m."""
+    mode = FlexibleMode(12.1, 0.05)
+    d = np.array([1e-7, 3e-6, 2e-4, 0.02, 0.15, 0.4, 2.5, 30.0])
+    many = recommend(d, mode, **LIMITS)
+    assert_rows_equal(many, [recommend(float(x), mode, **LIMITS) for x in d], d)
+
+
+def test_the_columns_match_the_laws_of_candidate_laws():
+    """The batch's columns are the candidates of ``candidate_laws``, in its order."""
+    mode = FlexibleMode(12.1, 0.05)
+    d = np.array([3e-3, 0.7])
+    f, z = np.array([11.0, 12.1, 13.0]), np.array([0.05, 0.0, 0.1])
+    columns = candidate_columns(d, mode, a_max=20.0, v_max=1.6, j_max=None, s_max=None,
+                                frequencies=f, damping_ratios=z)
+    for i, x in enumerate(d):
+        laws = candidate_laws(float(x), mode, a_max=20.0, v_max=1.6)
+        assert list(columns) == list(laws)
+        for name, (kind, law) in laws.items():
+            assert columns[name].kind == kind
+            np.testing.assert_allclose(columns[name].duration[i], law.duration, rtol=RTOL)
+            np.testing.assert_allclose(columns[name].peak_acceleration[i],
+                                       law.peaks.acceleration, rtol=RTOL)
+            np.testing.assert_allclose(columns[name].peak_jerk[i], law.peaks.jerk, rtol=RTOL)
+
+
+def test_a_shaper_with_two_boxes_is_shaped_law_by_law(monkeypatch):
+    """The peaks' closed form covers impulses and one box; more boxes take the laws."""
+    def two_boxes(frequency, damping_ratio=0.0):
+        shaper = damped_box(frequency, damping_ratio).convolve(box(0.3 / frequency))
+        return type(shaper)(shaper.amplitudes, shaper.times, "two_boxes",
+                            box_widths=shaper.box_widths, frequency=frequency)
+
+    monkeypatch.setitem(SHAPERS, "two_boxes", ShaperSpec("two_boxes", two_boxes, (), "two"))
+    mode = FlexibleMode(12.1, 0.05)
+    d = np.array([-4e-3, 0.3])
+    many = recommend(d, mode, **LIMITS)
+    assert "bang_bang_acceleration*two_boxes" in set(many["candidate"])
+    assert_rows_equal(many, [recommend(float(x), mode, **LIMITS) for x in d], d)
+
+
+def test_equal_distances_stay_separate_blocks():
+    mode = FlexibleMode(12.1, 0.05)
+    d = np.array([0.2, -1e-3, 0.2])
+    many = recommend(d, mode, **LIMITS)
+    one = recommend(0.2, mode, **LIMITS)
+    assert len(many) == 3 * len(one)
+    assert list(many["candidate"][len(one) :]) == 2 * list(one["candidate"])
+    assert many.attrs["distances"] == (-1e-3, 0.2, 0.2)
+
+
+@pytest.mark.parametrize("distance", [0.2, np.float64(0.2), np.array(0.2), 1])
+def test_a_single_distance_gives_todays_table(distance):
+    table = recommend(distance, FlexibleMode(12.1, 0.05), **LIMITS)
+    assert "distance" not in table.columns
+    assert table.attrs["distance"] == float(distance)
+
+
+@pytest.mark.parametrize("distance", [[0.2], (0.2, 0.1), np.array([0.2])])
+def test_sequences_give_the_table_of_many_moves(distance):
+    table = recommend(distance, FlexibleMode(12.1, 0.05), **LIMITS)
+    assert table.columns[0] == "distance"
+    assert sorted(set(table["distance"])) == sorted(set(np.ravel(distance)))
+
+
+def test_optimal_with_many_distances_is_the_single_calls():
+    mode = FlexibleMode(12.1, 0.05)
+    kwargs = {**LIMITS, "frequency_uncertainty": 0.0, "optimal": True}
+    d = np.array([0.05, -0.01])
+    many = recommend(d, mode, **kwargs)
+    singles = [recommend(float(x), mode, **kwargs) for x in d]
+    assert {"vibration_free", "vibration_free_jerk_limited"} <= set(many["candidate"])
+    expected = pd.concat([singles[i].assign(distance=d[i]) for i in (1, 0)],
+                         ignore_index=True)[list(many.columns)]
+    pd.testing.assert_frame_equal(many, expected)
+
+
+@pytest.mark.parametrize(("distance", "rule"), [
+    ([], r"distance must be a number or a 1-d array of at least one distance"),
+    ([[0.2, 0.1]], r"distance must be a number or a 1-d array .* shape \(1, 2\)"),
+    ([0.2, 0.0], r"distance must be a finite number > 0, got 0\.0"),
+    ([0.2, float("nan")], r"distance must be .*nan"),
+    (np.array([0.2, 1e300]), r"distance .*1e\+300"),
+    (["0.2"], r"distance must be a real number"),
+])
+def test_bad_distances_are_refused_by_name(distance, rule):
+    with pytest.raises(ValueError, match=rule):
+        recommend(distance, FlexibleMode(12.1, 0.05), **LIMITS)
+
+
+def test_candidates_with_many_distances_are_refused():
+    mode = FlexibleMode(12.1, 0.05)
+    candidates = candidate_laws(0.2, mode, a_max=20.0, v_max=100 / 60)
+    with pytest.raises(ParameterError, match="candidates are the laws of one move"):
+        recommend([0.2, 0.3], mode, candidates=candidates, **LIMITS)
