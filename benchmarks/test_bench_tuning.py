@@ -12,6 +12,11 @@ the same machine, never as an absolute time:
   dominated by small numpy operations driven from Python, so the ratio carries
   over between machines; read it as "ranking 17 candidates over the whole
   uncertainty band costs less than simulating 45 moves".
+* ``recommend`` over 1,000 moves in one call (distances log-spaced from 0.1 mm to
+  1 m, the bench limits, the default +-10 % band and half to twice the damping
+  ratio), target 20 times faster than 1,000 single calls. Baseline: the single
+  calls over every twentieth of those distances (50 moves spread over the
+  same range), times 20. The two are timed in interleaved rounds, median of three.
 * :func:`motion_laws.shapers.robustness_map`, 1000 frequencies x every
   registered shaper, target 50 ms. Baseline: the same 8000 residuals from a
   Python loop of scalar :func:`~motion_laws.shapers.residual_fraction` calls,
@@ -37,6 +42,10 @@ from motion_laws.tuning import recommend, tuned_jerk_limited
 
 #: 0.5 s target / 1.1 s for 100 bench simulations on the reference machine.
 RECOMMEND_RATIO = 0.45
+#: One call over 1,000 moves against 1,000 single calls.
+MANY_SPEEDUP = 20.0
+MANY_MOVES = 1000
+MANY_SAMPLE = 20  # the loop times every twentieth move
 #: 50 ms target / 140 ms for the scalar loop on the reference machine.
 MAP_RATIO = 0.35
 BASELINE_SIMULATIONS = 20  # timed, then scaled to 100
@@ -86,6 +95,27 @@ def test_recommend_one_move(benchmark, hundred_simulations, distance, uncertaint
     table = benchmark(run)
     assert len(table) == 17
     assert median < RECOMMEND_RATIO * hundred_simulations, (median, hundred_simulations)
+
+
+def test_recommend_many_moves(benchmark):
+    distances = np.logspace(-4, 0, MANY_MOVES)
+    limits = {"a_max": BENCH.a_max, "v_max": BENCH.v_max, "tolerance": 1e-5}
+
+    def run():
+        return recommend(distances, MODE, **limits)
+
+    def loop():
+        return [recommend(float(d), MODE, **limits) for d in distances[::MANY_SAMPLE]]
+
+    run()
+    rounds = [(wall_times(run, 1)[0], wall_times(loop, 1)[0] * MANY_SAMPLE) for _ in range(3)]
+    median = statistics.median(r[0] for r in rounds)
+    loop_median = statistics.median(r[1] for r in rounds)
+    benchmark.extra_info.update(median_s=median, worst_s=max(r[0] for r in rounds),
+                                loop_median_s=loop_median, speedup=loop_median / median)
+    table = benchmark.pedantic(run, rounds=1, iterations=1)
+    assert len(table) == 17 * MANY_MOVES
+    assert median * MANY_SPEEDUP < loop_median, (median, loop_median)
 
 
 @pytest.mark.parametrize("size", [100, 1000, 10000])
