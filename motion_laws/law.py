@@ -119,6 +119,32 @@ class Segment:
     start: Mapping[int, float] | None = None
 
 
+def _low_degree_extremum(poly: list[float], h: float) -> float:
+    """``max |p|`` over ``[0, h]`` for ``p`` of degree <= 2 (highest power first).
+
+    The steps of the general path (``np.roots`` of the derivative, ``np.polyval`` at
+    the ends and the roots inside) in float arithmetic, operation for operation, so
+    the peak is the same to the last bit; NaN propagates.
+    """
+    if poly and next((c for c in poly if c != 0.0), 0.0) < 0:
+        poly = [-c for c in poly]
+    poly = [c + 0.0 for c in poly]
+    candidates = [0.0, h]
+    if len(poly) == 3 and poly[0] * 2.0 != 0.0:  # the root of p' = 2 c_0 u + c_1
+        root = -poly[1] / (poly[0] * 2.0)
+        if 0 < root < h:
+            candidates.append(root)
+    best = 0.0
+    for x in candidates:
+        y = 0.0
+        for c in poly:
+            y = y * x + c
+        if y != y:
+            return math.nan
+        best = max(best, abs(y))
+    return best
+
+
 def _size(nbytes: float) -> str:
     """A byte count for a message: ``'1.2 GB'``."""
     for unit in ("B", "kB", "MB", "GB", "TB", "PB"):
@@ -718,10 +744,11 @@ class Law:
         )
 
     # ------------------------------------------------------------------ peaks
-    def _segment_extremum(self, i: int, order: int) -> float:
-        """Max of ``|derivative order|`` over segment ``i`` (closed interval)."""
+    def _segment_extremum(self, i: int, order: int, rows: np.ndarray) -> float:
+        """Max of ``|derivative order|`` over segment ``i`` (closed interval), ``rows``
+        the derivative's coefficients (:meth:`derivative_coeffs`)."""
         h = float(cast(np.ndarray, self.durations)[i])
-        poly = self.derivative_coeffs(order)[:, i]
+        poly = rows[:, i]
         harmonic = self.harmonic is not None and self.harmonic[0, i] != 0.0 and (
             self.harmonic[1, i] != 0.0 or self.harmonic[2, i] != 0.0
         )
@@ -730,6 +757,8 @@ class Law:
                 return 0.0
             # |p| and |-p| peak alike: fix the sign (and turn -0.0 into 0.0) so that a
             # mirrored law's roots, and so its peaks, are the same to the last bit
+            if poly.size <= 3:
+                return _low_degree_extremum(poly.tolist(), h)
             nonzero = np.flatnonzero(poly)
             if nonzero.size and poly[nonzero[0]] < 0:
                 poly = -poly
@@ -821,7 +850,9 @@ class Law:
                 values.append(0.0)
                 continue
             with np.errstate(over="ignore", invalid="ignore"):  # an overflow is refused
-                peak = max(self._segment_extremum(i, order) for i in range(self.n_segments))
+                rows = self.derivative_coeffs(order)
+                peak = max(self._segment_extremum(i, order, rows)
+                           for i in range(self.n_segments))
             if not math.isfinite(peak):  # an overflow, not an impulse: say so
                 raise ParameterError(
                     f"the {DERIVATIVE_NAMES[order]} of {self!r} overflows the floating-point "

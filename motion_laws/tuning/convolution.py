@@ -9,7 +9,6 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-from numpy.polynomial import Polynomial
 from numpy.polynomial import polynomial as P
 
 from .._validation import ParameterError
@@ -19,6 +18,34 @@ from ..shapers import Shaper
 __all__ = ["shape"]
 
 
+def _trimmed(coef: list[float]) -> list[float]:
+    """``coef`` without its trailing zeros, at least one term kept."""
+    i = len(coef) - 1
+    while i > 0 and coef[i] == 0.0:
+        i -= 1
+    return coef[: i + 1]
+
+
+def _shifted(coef: Sequence[float] | np.ndarray, offset: float) -> np.ndarray:
+    """Ascending coefficients of ``p(offset + x)`` in ``x``, ``p`` given ascending.
+
+    Horner's rule on ``offset + x``, one step ``r <- c_k + r (offset + x)`` per
+    coefficient, trailing zeros trimmed after each product and sum: the operations of
+    ``Polynomial(coef)(Polynomial([offset, 1]))`` in float arithmetic, one for one,
+    so the result is the same to the last bit, without its object overhead.
+    """
+    c = [float(x) for x in coef]
+    r = _trimmed([c[-1] + 0.0])
+    for k in range(len(c) - 2, -1, -1):
+        # the convolution with (offset, 1) sums from 0.0, which turns -0.0 into 0.0
+        product = _trimmed([0.0 + r[0] * offset,
+                            *(0.0 + r[i] * offset + r[i - 1] for i in range(1, len(r))),
+                            0.0 + r[-1]])
+        product[0] = c[k] + product[0]
+        r = _trimmed(product)
+    return np.array(r)
+
+
 def _derivative_piece(law: Law, j: int, order: int, offset: float) -> tuple[np.ndarray, tuple]:
     """Derivative ``order`` of segment ``j`` re-expanded at local time ``offset``.
 
@@ -26,16 +53,16 @@ def _derivative_piece(law: Law, j: int, order: int, offset: float) -> tuple[np.n
     harmonic ``(W, hc, hs)`` of that derivative, also re-phased.
     """
     descending = law.derivative_coeffs(order)[:, j]
-    poly = Polynomial(descending[::-1] if descending.size else [0.0])
+    coef = descending[::-1].astype(float) if descending.size else np.zeros(1)
     if offset:
-        poly = poly(Polynomial([offset, 1.0]))
+        coef = _shifted(coef, offset)
     harmonic = (0.0, 0.0, 0.0)
     if law.harmonic is not None and law.harmonic[0, j] != 0.0:
         w, hc, hs = law.harmonic[:, j]
         phase = w * offset + order * math.pi / 2
         c, s = math.cos(phase), math.sin(phase)
         harmonic = (w, w**order * (hc * c + hs * s), w**order * (hs * c - hc * s))
-    return poly.coef, harmonic
+    return coef, harmonic
 
 
 #: Relative size below which two edges of a shifted law are one instant.
@@ -151,10 +178,6 @@ def _box_average(law: Law, width: float) -> list:
     def accel(j: int, offset: float) -> np.ndarray:
         return _derivative_piece(law, j, 2, offset)[0]
 
-    def shifted(poly: np.ndarray, offset: float) -> np.ndarray:
-        """Ascending coefficients of ``poly(offset + x)`` in ``x``."""
-        return Polynomial(poly)(Polynomial([offset, 1.0])).coef
-
     increments = [float(pval(h, pint(accel(j, 0.0)))) for j, h in enumerate(durations)]
     segments = []
     for start, stop in itertools.pairwise(grid.edges()):
@@ -172,11 +195,11 @@ def _box_average(law: Law, width: float) -> list:
         else:
             poly = np.zeros(1)
             if j1 < m:  # from the start of the segment of t: A(o1 + x), A(0) = 0
-                poly = P.polyadd(poly, shifted(pint(accel(j1, 0.0)), o1))
+                poly = P.polyadd(poly, _shifted(pint(accel(j1, 0.0)), o1))
             poly[0] += math.fsum(increments[j2 + 1 : j1])
             if j2 >= 0:  # to the end of the segment of t - w: -E(y + x), E(0) = 0 at the end
                 tail = grid.gap(j2 + 1, 1, *start)  # y <= 0, exact: no cancellation
-                poly = P.polysub(poly, shifted(pint(accel(j2, durations[j2])), tail))
+                poly = P.polysub(poly, _shifted(pint(accel(j2, durations[j2])), tail))
             poly = poly / width
         segments.append(Segment(grid.gap(*start, *stop), tuple(float(c) for c in poly)))
     return segments
