@@ -31,7 +31,7 @@ import pytest
 from motion_laws import FlexibleMode, ParameterError
 from motion_laws.identify import Identification, ModeEstimate
 from motion_laws.shapers import SHAPERS, ShaperSpec, box, damped_box
-from motion_laws.tuning import candidate_laws, recommend
+from motion_laws.tuning import candidate_laws, ranking, recommend
 from motion_laws.tuning.batch import candidate_columns
 
 SIZE = int(os.environ.get("MOTION_LAWS_BATCH_SWEEP", "6"))
@@ -171,6 +171,17 @@ def test_a_shaper_with_two_boxes_is_shaped_law_by_law(monkeypatch):
     many = recommend(d, mode, **LIMITS)
     assert "bang_bang_acceleration*two_boxes" in set(many["candidate"])
     assert_rows_equal(many, [recommend(float(x), mode, **LIMITS) for x in d], d)
+
+
+def test_many_moves_are_ranked_in_bounded_passes(monkeypatch):
+    """Passes of two moves each give the rows of one pass (and of the single calls)."""
+    mode = FlexibleMode(12.1, 0.05)
+    d = distances(11, size=5, low=-5.0, high=0.5)
+    whole = recommend(d, mode, **LIMITS)
+    monkeypatch.setattr(ranking, "_MANY_BLOCK", 2 * 41 * 5)
+    parts = recommend(d, mode, **LIMITS)
+    assert_rows_equal(parts, [recommend(float(x), mode, **LIMITS) for x in d], d)
+    pd.testing.assert_frame_equal(parts, whole, check_exact=False, rtol=RTOL, atol=RTOL)
 
 
 def test_equal_distances_stay_separate_blocks():

@@ -370,7 +370,9 @@ def candidate_columns(
     Returns
     -------
     dict
-        ``candidate -> CandidateColumns``, in the order of ``candidate_laws``; row
+        ``candidate -> CandidateColumns``, in the order of ``candidate_laws`` (each
+        holds ``N x G`` residuals: :func:`~motion_laws.tuning.recommend` calls this on
+        blocks of moves); row
         ``i`` equals what the laws of ``candidate_laws(distance[i], ...)`` give, to
         rounding (1e-12 relative; residuals relative to ``|D|``).
 

@@ -594,6 +594,10 @@ def _many_table(
     return table
 
 
+#: Moves times modes ranked in one pass of :func:`recommend` over many distances.
+_MANY_BLOCK = 1 << 19
+
+
 def _recommend_many(
     distance: np.ndarray, mode: FlexibleMode, tolerance: float, u: float,
     damping_range: tuple[float, float], dampings: np.ndarray, n_frequencies: int, *,
@@ -601,15 +605,23 @@ def _recommend_many(
 ) -> pd.DataFrame:
     """:func:`recommend` over many moves at once (:func:`.batch.candidate_columns`)."""
     f_grid, z_grid = _mode_grid(mode, u, n_frequencies, dampings)
-    columns = candidate_columns(distance, mode, a_max=a_max, v_max=v_max, j_max=j_max,
-                                s_max=s_max, frequencies=f_grid, damping_ratios=z_grid)
+    keys = ("duration", "peak_acceleration", "peak_jerk", "residual", "settling_time")
+    parts: dict[str, list[np.ndarray]] = {key: [] for key in keys}
+    step = max(1, _MANY_BLOCK // f_grid.size)  # moves per pass: bounded memory
+    for start in range(0, distance.size, step):
+        columns = candidate_columns(
+            distance[start : start + step], mode, a_max=a_max, v_max=v_max, j_max=j_max,
+            s_max=s_max, frequencies=f_grid, damping_ratios=z_grid)
+        for key in keys[:3]:
+            parts[key].append(np.stack([getattr(c, key) for c in columns.values()], axis=1))
+        parts["residual"].append(
+            np.stack([c.residual.max(axis=1) for c in columns.values()], axis=1))
+        parts["settling_time"].append(np.stack([
+            settling_time(c.residual, tolerance, f_grid[None, :], z_grid[None, :]).max(axis=1)
+            for c in columns.values()], axis=1))
     names = list(columns)
-    stack = {key: np.stack([getattr(c, key) for c in columns.values()], axis=1)
-             for key in ("duration", "peak_acceleration", "peak_jerk")}  # (N, K)
-    residual = np.stack([c.residual.max(axis=1) for c in columns.values()], axis=1)
-    settling = np.stack([
-        settling_time(c.residual, tolerance, f_grid[None, :], z_grid[None, :]).max(axis=1)
-        for c in columns.values()], axis=1)
+    stack = {key: np.concatenate(parts[key]) for key in keys}  # (N, K)
+    residual, settling = stack["residual"], stack["settling_time"]
     total = stack["duration"] + settling
     n, k = total.shape
     move = np.repeat(np.arange(n), k)
