@@ -319,8 +319,9 @@ def _smooth(
         delta = math.pi / float(modes.omega_d.max())
         law_b = build(float(dist[first]) + v_max * delta, a_max=a_max, v_max=v_max)
         p = -modes.lam
-        q_a, q_b = (np.exp(p * law.duration) * np.asarray(laplace_transform(law, p))
-                    for law in (law_a, law_b))
+        # q(T_f) = int a(T_f - t) e^{-lambda t} dt = -A(lambda): the acceleration of a
+        # smooth law is odd about mid-move, and A at lambda (Re > 0) never overflows
+        q_a, q_b = (-np.asarray(laplace_transform(law, modes.lam)) for law in (law_a, law_b))
         shift = (dist[long] - dist[first]) / v_max  # c - c_a
         q = q_a - (q_a - q_b) * (np.expm1(p[None, :] * shift[:, None])
                                  / np.expm1(p * delta)[None, :])
