@@ -61,18 +61,17 @@ def assert_sorted_as_one_move(block: pd.DataFrame, one: pd.DataFrame, distance: 
     """``block`` is in the order of the single call, but for candidates whose keys (time
     to tolerance, residual, duration) agree to rounding, which may come in either order
     (two shapers of the same worst residual on an undamped mode)."""
-    keys = one.set_index("candidate")
+    keys, ours = one.set_index("candidate"), block.set_index("candidate")
     total = keys["time_to_tolerance"].to_numpy()
     scales = (RTOL * max(total[np.isfinite(total)].max(initial=0.0), decay_time(one)),
-              RTOL * abs(distance),
-              RTOL * keys["duration"].max())
+              RTOL * abs(distance), RTOL * keys["duration"].max())
     names = list(block["candidate"])
     for a, b in itertools.pairwise(names):
         for column, scale in zip(("time_to_tolerance", "residual", "duration"), scales,
                                  strict=True):
             x, y = keys.at[a, column], keys.at[b, column]
-            if x == y:
-                continue  # the next key decides
+            if x == y and ours.at[a, column] == ours.at[b, column]:
+                continue  # tied in both: the next key decides
             assert x < y or abs(x - y) <= scale, (distance, a, b, column, x, y)
             break
 

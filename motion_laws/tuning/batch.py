@@ -150,12 +150,25 @@ def _law_residuals(laws: list[Law], modes: _Modes) -> np.ndarray:
 # --------------------------------------------------------------------------- shaped peaks
 @dataclass(frozen=True)
 class _Steps:
-    """A piecewise-constant top derivative ``h`` per move: breakpoints ``b`` (N, m + 1),
-    values ``c`` (N, m), and the first two integrals of ``h`` from 0 at the breakpoints."""
+    """A piecewise-constant top derivative ``h`` of order ``n`` per move, and its first
+    two integrals ``H_1``, ``H_2`` (the derivatives of order ``n - 1``, ``n - 2``).
 
-    breaks: np.ndarray
+    Segment ``l`` lasts ``durations[:, l]`` with ``h = values[:, l]``; ``starts`` and
+    ``ends`` (2, N, m) hold ``H_1``, ``H_2`` at its start (exact on a plateau, as
+    :func:`~motion_laws.laws.law_from_plan` gives them) and at its end (its own
+    expression). ``offsets[:, j, k] = b_k - b_j`` are sums of durations, never
+    differences of instants: an instant is ``b_j + delta`` with a short ``delta``, and
+    its local time in segment ``k`` is ``delta - offsets[:, j, k]`` from the start or
+    ``delta - offsets[:, j, k + 1]`` from the end, whichever is nearer: exact to the
+    rounding of the shaper's times, however long the move.
+    """
+
+    durations: np.ndarray
     values: np.ndarray
-    integrals: tuple[np.ndarray, np.ndarray]
+    starts: np.ndarray
+    ends: np.ndarray
+    offsets: np.ndarray
+    breaks: np.ndarray
 
     @classmethod
     def of_cascade(cls, plan: CascadePlan) -> _Steps:
@@ -165,65 +178,116 @@ class _Steps:
         lengths = [widths[:, i] - widths[:, i + 1 :].sum(axis=1) for i in range(n - 1)]
         lengths = [np.where(x > _TIE * widths[:, i], x, 0.0) for i, x in enumerate(lengths)]
         lengths.append(widths[:, n - 1])
+        heights = plan.distance[:, None] / np.cumprod(widths, axis=1)  # D / (w_1 ... w_k)
         rows = cascade_structure(n)
         h = np.stack([lengths[row[0]] for row in rows], axis=1)
-        c = np.array([row[1] for row in rows], dtype=float)[None, :] * (
-            plan.distance / np.prod(widths, axis=1))[:, None]
-        first, second = np.zeros((h.shape[0], h.shape[1] + 1)), np.zeros((h.shape[0],
-                                                                          h.shape[1] + 1))
-        for j in range(h.shape[1]):  # exact Taylor steps, segment by segment
-            first[:, j + 1] = first[:, j] + c[:, j] * h[:, j]
-            second[:, j + 1] = second[:, j] + h[:, j] * (first[:, j] + 0.5 * c[:, j] * h[:, j])
+        c = np.array([row[1] for row in rows], dtype=float)[None, :] * heights[:, -1:]
+        starts, ends = np.zeros((2, *h.shape)), np.zeros((2, *h.shape))
+        carried = np.zeros((2, h.shape[0]))
+        for seg, (_, _, order, order_sign) in enumerate(rows):
+            for r in (1, 2):
+                level = n - r  # the derivative H_r is
+                if order and level == order:
+                    carried[r - 1] = order_sign * heights[:, order - 1]
+                elif order and order < level:
+                    carried[r - 1] = 0.0
+            starts[:, :, seg] = carried
+            ends[0, :, seg] = carried[0] + c[:, seg] * h[:, seg]
+            ends[1, :, seg] = carried[1] + h[:, seg] * (carried[0] + 0.5 * c[:, seg] * h[:, seg])
+            carried = ends[:, :, seg].copy()
+        m = h.shape[1]
+        offsets = np.zeros((h.shape[0], m + 1, m + 1))
+        for j in range(m + 1):
+            offsets[:, j, j + 1 :] = np.cumsum(h[:, j:], axis=1)
+            offsets[:, j, :j] = -np.cumsum(h[:, :j][:, ::-1], axis=1)[:, ::-1]
         breaks = np.concatenate([np.zeros((h.shape[0], 1)), np.cumsum(h, axis=1)], axis=1)
-        return cls(breaks, c, (first, second))
+        return cls(h, c, starts, ends, offsets, breaks)
 
-    def at(self, x: np.ndarray, order: int) -> np.ndarray:
-        """The ``order``-th integral of ``h`` (0: ``h`` itself, up to 2) at ``x`` (N, P):
-        zero before the move and from its end on (rest to rest)."""
-        b, c = self.breaks, self.values
-        m = c.shape[1]
-        seg = (x[..., None] >= b[:, None, :]).sum(axis=-1) - 1  # -1 before, m after
-        inside = (seg >= 0) & (seg < m)
-        j = np.clip(seg, 0, m - 1)
-        rows = np.arange(b.shape[0])[:, None]
-        u = x - b[rows, j]
-        cj = c[rows, j]
-        first, second = (integral[rows, j] for integral in self.integrals)
+    def _offsets(self, j: np.ndarray) -> np.ndarray:
+        """``b_k - b_j`` for every ``k``, shape ``j.shape + (m + 1,)``."""
+        return self.offsets[np.arange(j.shape[0])[:, None], j]
+
+    def at(self, j: np.ndarray, delta: np.ndarray, order: int) -> np.ndarray:
+        """``H_order`` (0: ``h``) at the instants ``b_j + delta`` (N, P): zero before the
+        move and from its end on (rest to rest)."""
+        g = self._offsets(j)
+        m = self.values.shape[1]
+        k = (g <= delta[..., None]).sum(axis=-1) - 1  # -1 before, m after
+        inside = (k >= 0) & (k < m)
+        kc = np.clip(k, 0, m - 1)
+        rows = np.arange(j.shape[0])[:, None]
+        c = self.values[rows, kc]
         if order == 0:
-            value = cj
-        elif order == 1:
-            value = first + cj * u
+            return np.where(inside, c, 0.0)
+        take = np.take_along_axis
+        u = delta - take(g, kc[..., None], axis=-1)[..., 0]
+        v = delta - take(g, kc[..., None] + 1, axis=-1)[..., 0]
+        end = np.abs(v) < np.abs(u)
+        x = np.where(end, v, u)
+        first = np.where(end, self.ends[0][rows, kc], self.starts[0][rows, kc])
+        if order == 1:
+            value = first + c * x
         else:
-            value = second + u * (first + 0.5 * cj * u)
+            second = np.where(end, self.ends[1][rows, kc], self.starts[1][rows, kc])
+            value = second + x * (first + 0.5 * c * x)
         return np.where(inside, value, 0.0)
 
+    def window(self, j: np.ndarray, delta: np.ndarray, width: float, order: int) -> np.ndarray:
+        """``int H_order`` (order 0 or 1) over ``[b_j + delta - width, b_j + delta]``:
+        segment by segment, each piece in the local time of its nearer end."""
+        g = self._offsets(j)
+        rows = np.arange(j.shape[0])[:, None]
+        total = np.zeros(delta.shape)
+        for seg in range(self.values.shape[1]):
+            h = self.durations[rows, seg]
+            lo_f, hi_f = delta - width - g[..., seg], delta - g[..., seg]  # from the start
+            lo_b, hi_b = delta - width - g[..., seg + 1], delta - g[..., seg + 1]  # from the end
+            end = np.abs(lo_b + hi_b) < np.abs(lo_f + hi_f)
+            lo = np.where(end, np.clip(lo_b, -h, 0.0), np.clip(lo_f, 0.0, h))
+            hi = np.where(end, np.clip(hi_b, -h, 0.0), np.clip(hi_f, 0.0, h))
+            length = np.maximum(hi - lo, 0.0)
+            c = self.values[rows, seg]
+            if order == 0:
+                total = total + c * length
+            else:
+                level = np.where(end, self.ends[0][rows, seg], self.starts[0][rows, seg])
+                total = total + length * (level + 0.5 * c * (hi + lo))
+        return total
 
-def _shaped(steps: _Steps, shaper: Shaper, x: np.ndarray, order: int) -> np.ndarray:
-    """``sum_i A_i g(x - t_i)`` with ``g`` the ``order``-th integral of ``h``, or with one
-    box of width ``w`` its moving average ``(G_{order+1}(y) - G_{order+1}(y - w)) / w``."""
-    y = x[..., None] - shaper.times  # (N, P, K)
-    flat = y.reshape(y.shape[0], -1)
-    if shaper.box_widths:
-        (w,) = shaper.box_widths
-        g = (steps.at(flat, order + 1) - steps.at(flat - w, order + 1)) / w
-    else:
-        g = steps.at(flat, order)
-    return g.reshape(y.shape) @ shaper.amplitudes
+
+def _shaped(
+    steps: _Steps, shaper: Shaper, j: np.ndarray, delta: np.ndarray, order: int
+) -> np.ndarray:
+    """``sum_i A_i g(b_j + delta - t_i)`` with ``g = H_order``, or with one box of width
+    ``w`` its moving average ``(1/w) int_{y-w}^{y} H_order`` (``order = -1``: the
+    difference quotient ``(h(y) - h(y - w)) / w``)."""
+    out = np.zeros(delta.shape)
+    for amplitude, time in zip(shaper.amplitudes.tolist(), shaper.times.tolist(), strict=True):
+        y = delta - time
+        if shaper.box_widths:
+            (w,) = shaper.box_widths
+            if order < 0:
+                g = (steps.at(j, y, 0) - steps.at(j, y - w, 0)) / w
+            else:
+                g = steps.window(j, y, w, order) / w
+        else:
+            g = steps.at(j, y, order)
+        out = out + amplitude * g
+    return out
 
 
-def _sorted_points(steps: _Steps, shaper: Shaper) -> np.ndarray:
-    """Every breakpoint of the shaped derivatives, sorted per move (N, P)."""
+def _sorted_points(steps: _Steps, shaper: Shaper) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every breakpoint ``b_j + s`` of the shaped derivatives, sorted per move: the
+    indices ``j``, the shifts ``s`` and the gaps to the next point (N, P)."""
     shifts = np.add.outer(shaper.times, [0.0, *shaper.box_widths]).ravel()
-    points = (steps.breaks[:, :, None] + shifts).reshape(steps.breaks.shape[0], -1)
-    return np.sort(points, axis=1)
-
-
-def _midpoints(points: np.ndarray) -> np.ndarray:
-    """Midpoints of the intervals between sorted points longer than a rounding."""
-    gap = np.diff(points, axis=1)
-    mid = points[:, :-1] + 0.5 * gap
-    tie = _TIE * np.maximum(np.abs(points[:, :-1]), np.abs(points[:, 1:]))
-    return np.where(gap > tie, mid, points[:, :1])  # a merged sliver repeats the start
+    n, m1 = steps.breaks.shape
+    j = np.broadcast_to(np.repeat(np.arange(m1), shifts.size), (n, m1 * shifts.size))
+    s = np.broadcast_to(np.tile(shifts, m1), j.shape)
+    order = np.argsort(steps.breaks[np.arange(n)[:, None], j] + s, axis=1, kind="stable")
+    j, s = np.take_along_axis(j, order, axis=1), np.take_along_axis(s, order, axis=1)
+    rows = np.arange(n)[:, None]
+    gap = steps.offsets[rows, j[:, :-1], j[:, 1:]] + (s[:, 1:] - s[:, :-1])
+    return j, s, gap
 
 
 def _shaped_peak(steps: _Steps, shaper: Shaper, top: int, order: int) -> np.ndarray:
@@ -234,18 +298,23 @@ def _shaped_peak(steps: _Steps, shaper: Shaper, top: int, order: int) -> np.ndar
     if degree < 0:  # the derivative below jumps at 0 (from rest): a Dirac impulse
         return np.full(steps.breaks.shape[0], np.inf)
     below = top - order  # integrals of h
-    points = _sorted_points(steps, shaper)
-    if degree == 0:
-        return np.abs(_shaped(steps, shaper, _midpoints(points), below)).max(axis=1)
-    values = _shaped(steps, shaper, points, below)
+    j, s, gap = _sorted_points(steps, shaper)
+    if degree == 0:  # piecewise constant: between the points, slivers of a rounding merged
+        x = np.abs(steps.breaks[np.arange(j.shape[0])[:, None], j] + s)
+        tie = _TIE * np.maximum(x[:, :-1], x[:, 1:])
+        keep = gap > tie
+        mid_j = np.where(keep, j[:, :-1], j[:, :1])
+        mid_s = np.where(keep, s[:, :-1] + 0.5 * gap, s[:, :1])
+        return np.abs(_shaped(steps, shaper, mid_j, mid_s, below)).max(axis=1)
+    values = _shaped(steps, shaper, j, s, below)
     if degree == 2:  # piecewise quadratic: also where its derivative (linear) vanishes
-        slope = _shaped(steps, shaper, points, below - 1)
+        slope = _shaped(steps, shaper, j, s, below - 1)
         s0, s1 = slope[:, :-1], slope[:, 1:]
-        cross = (s0 * s1 < 0.0)
+        cross = s0 * s1 < 0.0
         with np.errstate(invalid="ignore", divide="ignore"):
             fraction = np.where(cross, s0 / (s0 - s1), 0.0)
-        vertex = points[:, :-1] + fraction * np.diff(points, axis=1)
-        values = np.concatenate([values, _shaped(steps, shaper, vertex, below)], axis=1)
+        vertex = _shaped(steps, shaper, j[:, :-1], s[:, :-1] + fraction * gap, below)
+        values = np.concatenate([values, vertex], axis=1)
     return np.abs(values).max(axis=1)
 
 
