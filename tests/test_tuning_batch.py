@@ -237,3 +237,25 @@ def test_candidates_with_many_distances_are_refused():
     candidates = candidate_laws(0.2, mode, a_max=20.0, v_max=100 / 60)
     with pytest.raises(ParameterError, match="candidates are the laws of one move"):
         recommend([0.2, 0.3], mode, candidates=candidates, **LIMITS)
+
+
+def test_extreme_moves_against_exact_values():
+    """Where building the law rounds more (an acceleration phase 1e-5 of the box, jerk
+    phases far longer than it), the batch meets the exact values: the trapezoid through
+    the damped box peaks at ``A_0 |D| / (w_1 w)`` (the whole acceleration phase inside
+    the box of the first impulse), and the tuned snap-limited law's jerk at ``j_max``."""
+    mode = FlexibleMode(0.6025843242337441, 0.008591532709594672)
+    d, a_max, v_max = -10.787953466221714, 1489.6090686787172, 0.007745904286650288
+    shaper = damped_box(mode.frequency, mode.damping_ratio)
+    grid = {"frequencies": np.array([mode.frequency]), "damping_ratios": np.array([0.0])}
+    columns = candidate_columns(np.array([d]), mode, a_max=a_max, v_max=v_max, j_max=None,
+                                s_max=None, **grid)
+    w_1 = abs(d) / v_max  # the cruise is reached: D / v_max, the acceleration phase v/a
+    exact = shaper.amplitudes[0] * abs(d) / (w_1 * shaper.box_widths[0])
+    np.testing.assert_allclose(columns["tuned_jerk_limited"].peak_acceleration, exact,
+                               rtol=1e-14)
+    mode = FlexibleMode(669.3697075148631, 0.0)
+    j_max = 0.1176475288880466
+    columns = candidate_columns(np.array([-795.8727703984855]), mode, a_max=1.18, v_max=25.0,
+                                j_max=j_max, s_max=None, **grid)
+    np.testing.assert_allclose(columns["tuned_snap_limited"].peak_jerk, j_max, rtol=1e-15)
