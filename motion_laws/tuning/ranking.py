@@ -444,6 +444,7 @@ def recommend(
     """
     source, mode = mode, check_mode(mode)
     many = _distances(distance)
+    move = 0.0 if many is not None else check_move_distance(distance)
     tolerance = check_limit("tolerance", tolerance, scalar=True)
     u, (z_lo, z_hi), dampings = _robust_band(
         source, mode, frequency_uncertainty, damping_range, n_frequencies, n_dampings)
@@ -464,10 +465,9 @@ def recommend(
         return _recommend_many(many, mode, tolerance, u, (z_lo, z_hi), dampings,
                                n_frequencies, a_max=a_max, v_max=v_max, j_max=j_max,
                                s_max=s_max)
-    distance = check_move_distance(distance)
     if candidates is None:
         candidates = candidate_laws(
-            distance, mode, a_max=a_max, v_max=v_max, j_max=j_max, s_max=s_max
+            move, mode, a_max=a_max, v_max=v_max, j_max=j_max, s_max=s_max
         )
     else:
         for name, entry in candidates.items():
@@ -477,7 +477,7 @@ def recommend(
                 )
     if optimal:
         candidates = {**candidates, **optimal_candidates(
-            distance, mode, a_max=a_max, v_max=v_max, j_max=j_max, s_max=s_max,
+            move, mode, a_max=a_max, v_max=v_max, j_max=j_max, s_max=s_max,
             frequency_uncertainty=u, damping_range=(z_lo, z_hi), tolerance=tolerance)}
     f_grid, z_grid = _mode_grid(mode, u, n_frequencies, dampings)
     rows = []
@@ -501,7 +501,7 @@ def recommend(
     table = pd.DataFrame(rows).sort_values(
         ["time_to_tolerance", "residual", "duration"], ignore_index=True
     )
-    table.attrs.update(_attrs(tolerance, u, mode, (z_lo, z_hi), dampings), distance=distance)
+    table.attrs.update(_attrs(tolerance, u, mode, (z_lo, z_hi), dampings), distance=move)
     return table
 
 
