@@ -15,8 +15,8 @@ the same machine, never as an absolute time:
 * ``recommend`` over 1,000 moves in one call (distances log-spaced from 0.1 mm to
   1 m, the bench limits, the default +-10 % band and half to twice the damping
   ratio), target 20 times faster than 1,000 single calls. Baseline: the single
-  calls over every twentieth of those distances (50 moves spread over the
-  same range), times 20. The two are timed in interleaved rounds, median of three.
+  calls over every fortieth of those distances (25 moves spread over the
+  same range), times 40. The two are timed in interleaved rounds, median of three.
 * :func:`motion_laws.shapers.robustness_map`, 1000 frequencies x every
   registered shaper, target 50 ms. Baseline: the same 8000 residuals from a
   Python loop of scalar :func:`~motion_laws.shapers.residual_fraction` calls,
@@ -45,7 +45,7 @@ RECOMMEND_RATIO = 0.45
 #: One call over 1,000 moves against 1,000 single calls.
 MANY_SPEEDUP = 20.0
 MANY_MOVES = 1000
-MANY_SAMPLE = 20  # the loop times every twentieth move
+MANY_SAMPLE = 40  # the loop times every fortieth move
 #: 50 ms target / 140 ms for the scalar loop on the reference machine.
 MAP_RATIO = 0.35
 BASELINE_SIMULATIONS = 20  # timed, then scaled to 100

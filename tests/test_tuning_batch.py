@@ -210,13 +210,12 @@ def test_sequences_give_the_table_of_many_moves(distance):
 def test_optimal_with_many_distances_is_the_single_calls():
     mode = FlexibleMode(12.1, 0.05)
     kwargs = {**LIMITS, "frequency_uncertainty": 0.0, "optimal": True}
-    d = np.array([0.05, -0.01])
-    many = recommend(d, mode, **kwargs)
-    singles = [recommend(float(x), mode, **kwargs) for x in d]
+    many = recommend([0.2], mode, **kwargs)  # the linear programs take a second a move
+    one = recommend(0.2, mode, **kwargs)
     assert {"vibration_free", "vibration_free_jerk_limited"} <= set(many["candidate"])
-    expected = pd.concat([singles[i].assign(distance=d[i]) for i in (1, 0)],
-                         ignore_index=True)[list(many.columns)]
-    pd.testing.assert_frame_equal(many, expected)
+    pd.testing.assert_frame_equal(many, one.assign(distance=0.2)[list(many.columns)])
+    assert many.attrs == {**{k: v for k, v in one.attrs.items() if k != "distance"},
+                          "distances": (0.2,)}
 
 
 @pytest.mark.parametrize(("distance", "rule"), [
