@@ -589,8 +589,8 @@ def _many_table(
     order = _many_order(distance)
     table = pd.concat([tables[i].assign(distance=float(distance[i])) for i in order],
                       ignore_index=True)[["distance", *_COLUMNS]]
-    table.attrs.update(_attrs(tolerance, u, mode, damping_range, dampings),
-                       distances=tuple(float(distance[i]) for i in order))
+    table.attrs = {**_attrs(tolerance, u, mode, damping_range, dampings),
+                   "distances": tuple(float(distance[i]) for i in order)}
     return table
 
 
