@@ -4,13 +4,14 @@ The independent truth of every row is the single call ``recommend(d, ...)``: it 
 each candidate law and takes its residual on the exact path (``residual_vibration``)
 and its peaks from its own polynomials, where the batch uses closed forms
 (docs/theory.md, §12). Each row must equal it to 1e-12 relative: durations and peaks
-relative to themselves, residuals relative to ``|D|``, settling times (and so the times
-to tolerance) relative to the larger of the time to tolerance and the slowest decay
-time ``1 / (zeta omega)`` of the grid. A settling time is that decay time times
-``ln(R / tol)``: a relative rounding ``e`` of ``R`` moves it by ``e / (zeta omega)``,
-whatever its size, and the exact path itself rounds ``R`` by some 3e-14 on a move of
-10 um (against a 40-digit evaluation of the closed form, which the batch meets to
-4e-16).
+relative to themselves, residuals relative to ``|D|``. A settling time is the decay
+time ``1 / (zeta omega)`` times ``ln(R / tol)``: a rounding ``dR`` of the residual moves
+it by ``dR / (R zeta omega)``, whatever its size, so residuals equal to ``1e-12 |D|``
+give settling times (and times to tolerance) equal to ``1e-12 tau |D| / tol`` (``R >=
+tol`` wherever the load settles), ``tau`` the slowest decay time of the grid; they are
+held to 1e-12 of the larger of that, the time to tolerance and ``tau``. (The exact path
+itself rounds ``R`` by some 3e-14 ``|D|`` on a move of 10 um, against a 40-digit
+evaluation of the closed form, which the batch meets to 4e-16.)
 
 The seeded sweep draws signed distances from micrometres to metres, damped and
 undamped modes, with and without the frequency uncertainty, with and without a
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 import itertools
 import os
+import re
 
 import numpy as np
 import pandas as pd
@@ -63,7 +65,8 @@ def assert_sorted_as_one_move(block: pd.DataFrame, one: pd.DataFrame, distance: 
     (two shapers of the same worst residual on an undamped mode)."""
     keys, ours = one.set_index("candidate"), block.set_index("candidate")
     total = keys["time_to_tolerance"].to_numpy()
-    scales = (RTOL * max(total[np.isfinite(total)].max(initial=0.0), decay_time(one)),
+    spread = decay_time(one) * max(1.0, abs(distance) / one.attrs["tolerance"])
+    scales = (RTOL * max(total[np.isfinite(total)].max(initial=0.0), spread),
               RTOL * abs(distance), RTOL * keys["duration"].max())
     names = list(block["candidate"])
     for a, b in itertools.pairwise(names):
@@ -100,7 +103,8 @@ def assert_rows_equal(many: pd.DataFrame, singles: list[pd.DataFrame], d: np.nda
             ours, theirs = block[column].to_numpy(), one[column].to_numpy()
             finite = np.isfinite(theirs)
             assert np.array_equal(np.isfinite(ours), finite), (column, d[i])
-            scale = np.maximum(one["time_to_tolerance"].to_numpy()[finite], tau)
+            spread = tau * max(1.0, abs(d[i]) / one.attrs["tolerance"])
+            scale = np.maximum(one["time_to_tolerance"].to_numpy()[finite], spread)
             gap = np.abs(ours[finite] - theirs[finite])
             assert np.all(gap <= RTOL * scale), (column, d[i])
     assert start == len(many)
@@ -127,6 +131,31 @@ def test_every_row_equals_the_single_call(case):
     assert_rows_equal(many, singles, d)
     assert many.attrs == {**{k: v for k, v in singles[0].attrs.items() if k != "distance"},
                           "distances": tuple(float(x) for x in np.sort(d, kind="stable"))}
+
+
+@pytest.mark.parametrize("seed", range(max(SIZE + 2, 8)))
+def test_random_machines(seed):
+    """Seeded random limits, modes, bands and tolerances of machines (accelerations 1 to
+    100 m/s^2, velocities 0.05 to 5 m/s or none, jerk and snap limits given or the
+    paper's rule, modes 2 to 200 Hz, damped up to 0.2 or undamped), four moves each."""
+    rng = np.random.default_rng(1000 + seed)
+    def maybe(low, high, p):
+        return float(10 ** rng.uniform(low, high)) if rng.random() < p else None
+    mode = FlexibleMode(float(10 ** rng.uniform(0.3, 2.3)),
+                        float(rng.choice([0.0, 10 ** rng.uniform(-3, np.log10(0.2))])))
+    kwargs = {"a_max": float(10 ** rng.uniform(0, 2)), "v_max": maybe(-1.3, 0.7, 0.8),
+              "j_max": maybe(1, 4, 0.3), "s_max": maybe(2, 6, 0.3),
+              "tolerance": float(10 ** rng.uniform(-6, -4)), "n_frequencies": 7,
+              "n_dampings": 3,
+              "frequency_uncertainty": float(rng.choice([0.0, 0.1, rng.uniform(0.001, 0.5)]))}
+    d = 10 ** rng.uniform(-6, 0.5, 4) * rng.choice([-1.0, 1.0], 4)
+    try:
+        singles = [recommend(float(x), mode, **kwargs) for x in d]
+    except ParameterError as error:  # limits out of the supported range: refused alike
+        with pytest.raises(ParameterError, match=re.escape(str(error).split(",")[0])):
+            recommend(d, mode, **kwargs)
+        return
+    assert_rows_equal(recommend(d, mode, **kwargs), singles, d)
 
 
 def test_long_and_short_moves_every_closed_form():
