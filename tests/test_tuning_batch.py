@@ -34,7 +34,7 @@ from motion_laws import FlexibleMode, ParameterError
 from motion_laws.identify import Identification, ModeEstimate
 from motion_laws.shapers import SHAPERS, ShaperSpec, box, damped_box
 from motion_laws.tuning import candidate_laws, ranking, recommend
-from motion_laws.tuning.batch import candidate_columns
+from motion_laws.tuning._batch import candidate_columns
 
 SIZE = int(os.environ.get("MOTION_LAWS_BATCH_SWEEP", "6"))
 RTOL = 1e-12

@@ -21,7 +21,7 @@
 
 The subpackage has one module per job: :mod:`~motion_laws.tuning.convolution`
 (:func:`shape`), :mod:`~motion_laws.tuning.tuned` (eqs. 19-21 and the tuned laws),
-:mod:`~motion_laws.tuning.batch` (every candidate over many distances at once, in
+``tuning._batch`` (every candidate over many distances at once, in
 closed form: what :func:`recommend` ranks when given an array of distances) and
 :mod:`~motion_laws.tuning.ranking` (the tables and :func:`recommend`).
 """

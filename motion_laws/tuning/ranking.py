@@ -23,7 +23,7 @@ from ..law import Law
 from ..laws import LAWS, REFERENCE_LAW, jerk_limited
 from ..shapers import SHAPERS
 from ..vibration import damping_blocks, residual_vibration, settling_time
-from .batch import candidate_columns
+from ._batch import candidate_columns
 from .convolution import shape
 from .tuned import (
     check_mode,
@@ -436,8 +436,7 @@ def recommend(
     Ties (two candidates that never settle) are broken by the worst residual,
     then by the move time.
 
-    Many moves are ranked without building a law per move
-    (:func:`motion_laws.tuning.batch.candidate_columns`, docs/theory.md §12):
+    Many moves are ranked without building a law per move (docs/theory.md, §12):
     the bang-bang families come from the vectorised planners, a shaped or tuned
     law leaves its base law's residual times the shaper's residual fraction, a
     smooth law is one shape scaled in time, or its halves around a cruise.
@@ -603,7 +602,12 @@ def _recommend_many(
     damping_range: tuple[float, float], dampings: np.ndarray, n_frequencies: int, *,
     a_max: float, v_max: float | None, j_max: float | None, s_max: float | None,
 ) -> pd.DataFrame:
-    """:func:`recommend` over many moves at once (:func:`.batch.candidate_columns`)."""
+    """:func:`recommend` over many moves at once (:func:`._batch.candidate_columns`)."""
+    # one number each, as the generators of one move take them (the planners broadcast)
+    a_max = check_limit("a_max", a_max, scalar=True)
+    v_max = None if v_max is None else check_limit("v_max", v_max, scalar=True)
+    j_max = None if j_max is None else check_limit("j_max", j_max, scalar=True)
+    s_max = None if s_max is None else check_limit("s_max", s_max, scalar=True)
     f_grid, z_grid = _mode_grid(mode, u, n_frequencies, dampings)
     keys = ("duration", "peak_acceleration", "peak_jerk", "residual", "settling_time")
     parts: dict[str, list[np.ndarray]] = {key: [] for key in keys}
