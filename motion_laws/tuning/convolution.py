@@ -46,13 +46,16 @@ def _shifted(coef: Sequence[float] | np.ndarray, offset: float) -> np.ndarray:
     return np.array(r)
 
 
-def _derivative_piece(law: Law, j: int, order: int, offset: float) -> tuple[np.ndarray, tuple]:
+def _derivative_piece(
+    law: Law, j: int, order: int, offset: float, rows: np.ndarray | None = None
+) -> tuple[np.ndarray, tuple]:
     """Derivative ``order`` of segment ``j`` re-expanded at local time ``offset``.
 
     Returns ascending polynomial coefficients in the new local time and the
-    harmonic ``(W, hc, hs)`` of that derivative, also re-phased.
+    harmonic ``(W, hc, hs)`` of that derivative, also re-phased. ``rows`` are the
+    derivative's coefficients (:meth:`Law.derivative_coeffs`) if already at hand.
     """
-    descending = law.derivative_coeffs(order)[:, j]
+    descending = (law.derivative_coeffs(order) if rows is None else rows)[:, j]
     coef = descending[::-1].astype(float) if descending.size else np.zeros(1)
     if offset:
         coef = _shifted(coef, offset)
@@ -133,18 +136,21 @@ def _superpose(
     """Segments of ``sum_k weights[k] * d^order x(t - shifts[k]) / dt^order`` (order >= 1)."""
     grid = _ShiftedBreaks(law, shifts)
     edges = grid.edges()
+    rows = law.derivative_coeffs(order)
     segments = []
     for start, stop in itertools.pairwise(edges):
         half = 0.5 * grid.gap(*start, *stop)
-        poly = np.zeros(1)
+        poly = [0.0]
         w_total, hc_total, hs_total = 0.0, 0.0, 0.0
         for k, weight in enumerate(weights):
             j, offset = grid.locate(start, k, half)
             if not 0 <= j < grid.m:
                 continue  # at rest before the move, holding after it: derivatives are zero
-            coef, (w, hc, hs) = _derivative_piece(law, j, order, offset)
-            poly = np.pad(poly, (0, max(0, coef.size - poly.size)))
-            poly[: coef.size] += weight * coef
+            coef, (w, hc, hs) = _derivative_piece(law, j, order, offset, rows)
+            terms = coef.tolist()
+            poly.extend([0.0] * (len(terms) - len(poly)))
+            for t, c in enumerate(terms):  # sum_k weight_k coef_k, term by term
+                poly[t] += float(weight) * c
             if w:
                 if w_total and not math.isclose(w, w_total, rel_tol=1e-12):
                     raise ParameterError(
