@@ -123,21 +123,31 @@ def _snap_residual(plan: SnapPlan, modes: _Modes) -> tuple[np.ndarray, np.ndarra
     """``|sum_i S_i e^{-lambda tau_i}| / (omega^3 omega_d)`` (N, G) and its rounding bound.
 
     ``S_i`` the snap steps (from rest, to rest), ``tau_i`` the time from step ``i`` to
-    the end, a suffix sum of the phase durations.
+    the end: summed by Horner's rule from the last step back, one factor
+    ``e^{-lambda h}`` per phase (no difference of instants). The bound is
+    ``eps (K + omega T_f) sum_i |S_i| e^{-zeta omega tau_i} / (omega^3 omega_d)``.
     """
-    n = plan.durations.shape[0]
+    n, phases = plan.durations.shape
     zeros = np.zeros((n, 1))
     steps = np.diff(np.concatenate([zeros, plan.snap, zeros], axis=1), axis=1)
-    tail = np.concatenate([np.cumsum(plan.durations[:, ::-1], axis=1)[:, ::-1], zeros], axis=1)
     lam, omega = modes.lam, modes.omega
+    rate = lam.real  # zeta omega
     scale = omega**3 * modes.omega_d
+    growth = (phases + 1) + omega[None, :] * plan.duration[:, None]
     residual = np.empty((n, lam.size))
     bound = np.empty((n, lam.size))
-    for rows in _blocks(n, lam.size * steps.shape[1]):
-        terms = steps[rows, None, :] * np.exp(-lam[None, :, None] * tail[rows, None, :])
-        residual[rows] = np.abs(terms.sum(axis=-1)) / scale
-        growth = steps.shape[1] + omega[None, :, None] * tail[rows, None, :]
-        bound[rows] = np.finfo(float).eps * (np.abs(terms) * growth).sum(axis=-1) / scale
+    for rows in _blocks(n, lam.size):
+        q = np.repeat(steps[rows, phases, None].astype(complex), lam.size, axis=1)
+        size = np.abs(q.real)
+        for i in range(phases - 1, -1, -1):
+            h = plan.durations[rows, i, None]
+            if np.any(h):
+                q = q * np.exp(-lam[None, :] * h)
+                size = size * np.exp(-rate[None, :] * h)
+            q = q + steps[rows, i, None]
+            size = size + np.abs(steps[rows, i, None])
+        residual[rows] = np.abs(q) / scale
+        bound[rows] = np.finfo(float).eps * growth[rows] * size / scale
     return residual, bound
 
 
