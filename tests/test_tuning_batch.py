@@ -30,7 +30,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from motion_laws import FlexibleMode, ParameterError
+from motion_laws import LAWS, FlexibleMode, LawSpec, ParameterError
 from motion_laws.identify import Identification, ModeEstimate
 from motion_laws.shapers import SHAPERS, ShaperSpec, box, damped_box
 from motion_laws.tuning import candidate_laws, ranking, recommend
@@ -210,6 +210,17 @@ def test_many_moves_are_ranked_in_bounded_passes(monkeypatch):
     parts = recommend(d, mode, **LIMITS)
     assert_rows_equal(parts, [recommend(float(x), mode, **LIMITS) for x in d], d)
     pd.testing.assert_frame_equal(parts, whole, check_exact=False, rtol=RTOL, atol=RTOL)
+
+
+def test_a_law_the_closed_forms_do_not_know_is_built_move_by_move(monkeypatch):
+    spec = LAWS["jerk_limited"]
+    monkeypatch.setitem(LAWS, "jerk_limited_again", LawSpec(
+        "jerk_limited_again", spec.function, spec.limits, "custom", 2, 2, "again"))
+    mode = FlexibleMode(12.1, 0.05)
+    d = np.array([3e-3, -0.4])
+    many = recommend(d, mode, **LIMITS)
+    assert "jerk_limited_again" in set(many["candidate"])
+    assert_rows_equal(many, [recommend(float(x), mode, **LIMITS) for x in d], d)
 
 
 def test_equal_distances_stay_separate_blocks():
