@@ -58,6 +58,10 @@ _TIE = 8 * np.finfo(float).eps
 _RESIDUAL_RTOL = 1e-13
 #: Modes times distances held at once by one vectorised residual.
 _BLOCK = 1 << 18
+#: ... by one call of the exact path on a smooth law's unit move (the exact path sums
+#: as many Taylor terms as the longest of its short segments needs: blocks of similar
+#: moves sum fewer).
+_SMOOTH_BLOCK = 1 << 14
 
 
 @dataclass(frozen=True)
@@ -384,8 +388,11 @@ def _smooth(
         duration[short] = unit.duration * k
         peak_a[short] = unit.peaks.acceleration * (dist[short] / (k * k))
         peak_j[short] = unit.peaks.jerk * (dist[short] / (k * k * k))
-        for part in _blocks(short.size, modes.frequency.size * unit.n_segments):
-            rows = short[part]
+        # by distance, in small blocks: a block of short moves needs short Taylor series
+        ordered = short[np.argsort(dist[short], kind="stable")]
+        step = max(1, _SMOOTH_BLOCK // modes.frequency.size)
+        for part in range(0, ordered.size, step):
+            rows = ordered[part : part + step]
             residual[rows] = dist[rows, None] * residual_vibration(
                 unit, modes.frequency[None, :] * scale[rows, None], modes.damping_ratio[None, :])
     long = np.flatnonzero(cruise)
