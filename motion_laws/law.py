@@ -119,32 +119,6 @@ class Segment:
     start: Mapping[int, float] | None = None
 
 
-def _low_degree_extremum(poly: list[float], h: float) -> float:
-    """``max |p|`` over ``[0, h]`` for ``p`` of degree <= 2 (highest power first).
-
-    The steps of the general path (``np.roots`` of the derivative, ``np.polyval`` at
-    the ends and the roots inside) in float arithmetic, operation for operation, so
-    the peak is the same to the last bit; NaN propagates.
-    """
-    if poly and next((c for c in poly if c != 0.0), 0.0) < 0:
-        poly = [-c for c in poly]
-    poly = [c + 0.0 for c in poly]
-    candidates = [0.0, h]
-    if len(poly) == 3 and poly[0] * 2.0 != 0.0:  # the root of p' = 2 c_0 u + c_1
-        root = -poly[1] / (poly[0] * 2.0)
-        if 0 < root < h:
-            candidates.append(root)
-    best = 0.0
-    for x in candidates:
-        y = 0.0
-        for c in poly:
-            y = y * x + c
-        if y != y:
-            return math.nan
-        best = max(best, abs(y))
-    return best
-
-
 def _size(nbytes: float) -> str:
     """A byte count for a message: ``'1.2 GB'``."""
     for unit in ("B", "kB", "MB", "GB", "TB", "PB"):
@@ -758,7 +732,27 @@ class Law:
             # |p| and |-p| peak alike: fix the sign (and turn -0.0 into 0.0) so that a
             # mirrored law's roots, and so its peaks, are the same to the last bit
             if poly.size <= 3:
-                return _low_degree_extremum(poly.tolist(), h)
+                # degree <= 2: the steps below (np.roots of the derivative, np.polyval at
+                # the ends and the root inside) in float arithmetic, operation for
+                # operation, so the peak is the same to the last bit; NaN propagates
+                c = poly.tolist()
+                if next((x for x in c if x != 0.0), 0.0) < 0:
+                    c = [-x for x in c]
+                c = [x + 0.0 for x in c]
+                points = [0.0, h]
+                if len(c) == 3 and c[0] * 2.0 != 0.0:  # the root of p' = 2 c_0 u + c_1
+                    root = -c[1] / (c[0] * 2.0)
+                    if 0 < root < h:
+                        points.append(root)
+                best = 0.0
+                for x in points:
+                    y = 0.0
+                    for coef in c:
+                        y = y * x + coef
+                    if y != y:
+                        return math.nan
+                    best = max(best, abs(y))
+                return best
             nonzero = np.flatnonzero(poly)
             if nonzero.size and poly[nonzero[0]] < 0:
                 poly = -poly

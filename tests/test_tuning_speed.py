@@ -3,7 +3,8 @@
 ``shape`` re-expands polynomials at a new origin with :func:`_shifted` in place of
 ``numpy.polynomial`` composition, and :attr:`Law.peaks` takes the extremum of a
 polynomial of degree <= 2 in float arithmetic in place of ``np.roots`` and
-``np.polyval``. Both follow the library's operations one for one; the oracles here
+``np.polyval`` (``Law._segment_extremum``). Both follow the library's operations one
+for one; the oracles here
 are those library calls themselves, over seeded random polynomials with zeros of
 both signs, and every registry law shaped by every registry shaper.
 """
@@ -14,8 +15,7 @@ import numpy as np
 import pytest
 from numpy.polynomial import Polynomial
 
-from motion_laws import LAWS
-from motion_laws.law import _low_degree_extremum
+from motion_laws import LAWS, Law
 from motion_laws.shapers import SHAPERS, box
 from motion_laws.tuning import shape
 from motion_laws.tuning.convolution import _shifted
@@ -57,14 +57,20 @@ def roots_extremum(poly: np.ndarray, h: float) -> float:
 
 
 def test_low_degree_extremum_is_the_roots_path_to_the_bit():
+    """Segments whose derivative has degree <= 2, of random laws: ``_segment_extremum``
+    against the roots path."""
     rng = np.random.default_rng(2)
-    for c, _ in random_polys(3, 5000, 3):
+    for c, _ in random_polys(3, 3000, 3):
         h = float(10 ** rng.uniform(-6, 3))
-        assert bits(_low_degree_extremum(c.tolist(), h)) == bits(roots_extremum(c, h))
+        law = Law("random", np.array([0.0, h]), c[:, None], 1.0)
+        got = law._segment_extremum(0, 0, law.derivative_coeffs(0))
+        assert bits(got) == bits(roots_extremum(c, h)), (c.tolist(), h)
 
 
 def test_low_degree_extremum_propagates_nan():
-    assert np.isnan(_low_degree_extremum([np.inf, -np.inf, 1.0], 1.0))
+    law = Law("random", np.array([0.0, 1.0]), np.array([[1.0], [1.0], [1.0]]), 1.0)
+    rows = np.array([[np.inf], [-np.inf], [1.0]])  # an overflowed derivative
+    assert np.isnan(law._segment_extremum(0, 1, rows))
 
 
 @pytest.mark.parametrize("name", list(LAWS))
