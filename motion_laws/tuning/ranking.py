@@ -423,11 +423,12 @@ def recommend(
         With an array of distances: the column ``distance`` (m) first, then the
         columns above; one block of rows per move, the blocks by increasing
         distance (equal distances in the order given), each block sorted as for
-        one move and equal to the table of ``recommend(distance[i], ...)`` to
-        1e-12 relative (residuals relative to ``|D|``; candidates whose keys agree
-        to rounding may come in either order). ``table.attrs`` holds the same
-        keys with ``distances`` (the tuple of the moves, in the order of the
-        blocks) in place of ``distance``.
+        one move and equal to the table of ``recommend(distance[i], ...)``:
+        durations and peaks to 1e-12 relative, residuals to ``1e-12 |D|``, settling
+        times to what such a residual moves them (``ln(R / tol) / (zeta omega)``);
+        candidates whose keys agree to rounding may come in either order.
+        ``table.attrs`` holds the same keys with ``distances`` (the tuple of the
+        moves, in the order of the blocks) in place of ``distance``.
 
     Notes
     -----
