@@ -718,10 +718,11 @@ class Law:
         )
 
     # ------------------------------------------------------------------ peaks
-    def _segment_extremum(self, i: int, order: int) -> float:
-        """Max of ``|derivative order|`` over segment ``i`` (closed interval)."""
+    def _segment_extremum(self, i: int, order: int, rows: np.ndarray) -> float:
+        """Max of ``|derivative order|`` over segment ``i`` (closed interval), ``rows``
+        the derivative's coefficients (:meth:`derivative_coeffs`)."""
         h = float(cast(np.ndarray, self.durations)[i])
-        poly = self.derivative_coeffs(order)[:, i]
+        poly = rows[:, i]
         harmonic = self.harmonic is not None and self.harmonic[0, i] != 0.0 and (
             self.harmonic[1, i] != 0.0 or self.harmonic[2, i] != 0.0
         )
@@ -730,6 +731,28 @@ class Law:
                 return 0.0
             # |p| and |-p| peak alike: fix the sign (and turn -0.0 into 0.0) so that a
             # mirrored law's roots, and so its peaks, are the same to the last bit
+            if poly.size <= 3:
+                # degree <= 2: the steps below (np.roots of the derivative, np.polyval at
+                # the ends and the root inside) in float arithmetic, operation for
+                # operation, so the peak is the same to the last bit; NaN propagates
+                c = poly.tolist()
+                if next((x for x in c if x != 0.0), 0.0) < 0:
+                    c = [-x for x in c]
+                c = [x + 0.0 for x in c]
+                points = [0.0, h]
+                if len(c) == 3 and c[0] * 2.0 != 0.0:  # the root of p' = 2 c_0 u + c_1
+                    root = -c[1] / (c[0] * 2.0)
+                    if 0 < root < h:
+                        points.append(root)
+                best = 0.0
+                for x in points:
+                    y = 0.0
+                    for coef in c:
+                        y = y * x + coef
+                    if y != y:
+                        return math.nan
+                    best = max(best, abs(y))
+                return best
             nonzero = np.flatnonzero(poly)
             if nonzero.size and poly[nonzero[0]] < 0:
                 poly = -poly
@@ -821,7 +844,9 @@ class Law:
                 values.append(0.0)
                 continue
             with np.errstate(over="ignore", invalid="ignore"):  # an overflow is refused
-                peak = max(self._segment_extremum(i, order) for i in range(self.n_segments))
+                rows = self.derivative_coeffs(order)
+                peak = max(self._segment_extremum(i, order, rows)
+                           for i in range(self.n_segments))
             if not math.isfinite(peak):  # an overflow, not an impulse: say so
                 raise ParameterError(
                     f"the {DERIVATIVE_NAMES[order]} of {self!r} overflows the floating-point "
