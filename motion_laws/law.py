@@ -217,6 +217,211 @@ def _integrate(
     return kept, positions, position_harmonics, (state[0] if top else 0.0)
 
 
+#: A coefficient of an integration program: ``None`` (an exact zero) or ``(index, negate)``,
+#: the value ``values[index]`` of the program's call, negated if ``negate``.
+ValueRef = tuple[int, bool] | None
+#: One piece of an integration program: the index of its duration in the call's
+#: ``durations`` (``None`` for a piece of zero duration, dropped but for its start
+#: values), its top derivative's coefficients (ascending powers of the local time) and
+#: its exact start values ``(order, value)``.
+PieceRef = tuple[int | None, tuple[ValueRef, ...], tuple[tuple[int, ValueRef], ...]]
+
+
+def _program_source(top: int, pieces: Sequence[PieceRef]) -> tuple[str, int, int]:
+    """Straight-line source of :func:`_integrate` for one structure of pieces.
+
+    Returns the source of ``program(H, V) -> [breaks..., kept durations...,
+    coefficients..., end]`` (the breakpoints of :func:`_breaks`, the coefficients in
+    the layout of :attr:`Law.coeffs`, row by row), the number of
+    kept segments and the number of coefficient rows. Every operation of
+    :func:`_integrate` is written out in the same order on the same operands, except
+    the exact ones (a product by 1.0, a quotient by 1.0, a sum with or a product of a
+    known zero): the result is the same to the last bit but for the sign of a zero.
+    """
+    lines = ["def program(H, V):"]
+    counter = [0]
+
+    def emit(expression: str) -> str:
+        counter[0] += 1
+        name = f"x{counter[0]}"
+        lines.append(f"    {name} = {expression}")
+        return name
+
+    def value(ref: ValueRef) -> str | None:
+        if ref is None:
+            return None
+        index, negate = ref
+        return emit(f"-V[{index}]" if negate else f"V[{index}]")
+
+    def scaled(name: str | None, factor: float) -> str | None:
+        if name is None:
+            return None
+        return name if factor == 1.0 else f"{name} * {factor!r}"
+
+    ratios = _INTEGRATION_FACTORS[top]
+    state: list[str | None] = [None] * top
+    durations: list[str] = []
+    positions: list[list[str | None]] = []
+    for duration, poly, start in pieces:
+        for order, ref in start:
+            state[order] = value(ref)
+        if duration is None:
+            continue
+        h = emit(f"H[{duration}]")
+        q: list[str | None] = [
+            None if s is None else (s if _FACTORIAL[k] == 1.0 else emit(f"{s} / {_FACTORIAL[k]!r}"))
+            for k, s in enumerate(state)
+        ]
+        for c, ratio in zip(poly, ratios, strict=False):
+            term = scaled(value(c), ratio)
+            q.append(None if term is None else emit(term))
+        n = len(q)
+        end: list[str | None] = []
+        for k in range(top):
+            expression = scaled(q[n - 1], _PERM_COLUMNS[k][n - 1])
+            for p in range(n - 2, k - 1, -1):
+                if expression is not None:
+                    expression = f"({expression}) * {h}"
+                term = scaled(q[p], _PERM_COLUMNS[k][p])
+                if term is not None:
+                    expression = term if expression is None else f"{expression} + {term}"
+            if expression is not None and not expression.isidentifier():
+                expression = emit(expression)
+            end.append(expression)
+        state = end
+        durations.append(h)
+        positions.append(q)
+    degree = max(map(len, positions), default=0)
+    coefficients: list[str] = [
+        q[power] or "0.0" if power < len(q) else "0.0"
+        for power in range(degree - 1, -1, -1)
+        for q in positions
+    ]
+    # the breakpoints: running sums rounded down as in _breaks
+    breaks = ["0.0"]
+    for h in durations:
+        lines.append(f"    b{len(breaks)} = {breaks[-1]} + {h}")
+        lines.append(f"    if b{len(breaks)} - {breaks[-1]} > {h}:")
+        lines.append(f"        b{len(breaks)} = _round_down({breaks[-1]}, b{len(breaks)}, {h})")
+        breaks.append(f"b{len(breaks)}")
+    last = state[0] if top and state[0] is not None else "0.0"
+    lines.append(f"    return [{', '.join([*breaks, *durations, *coefficients, last])}]")
+    return "\n".join(lines), len(positions), degree
+
+
+def _round_down(start: float, end: float, h: float) -> float:
+    """``end`` rounded down until ``end - start <= h`` (one step of :func:`_breaks`)."""
+    while end - start > h:
+        end = math.nextafter(end, -math.inf)
+    return end
+
+
+@dataclass(frozen=True, eq=False)
+class IntegrationProgram:
+    """:meth:`Law.from_pieces` compiled for one structure of pieces.
+
+    A generator whose pieces always have the same structure (which pieces are kept,
+    which coefficients and start values are zero, which are given) builds the
+    program once (:func:`integration_program`) and calls :meth:`build` with the
+    numbers alone: the same integration as :meth:`Law.from_pieces`, written out as
+    straight-line Python, the law's arrays in one allocation.
+
+    Attributes
+    ----------
+    top : int
+        Order of the derivative the pieces give (1..4).
+    pieces : tuple
+        The structure (see :func:`integration_program`).
+    """
+
+    top: int
+    pieces: tuple[PieceRef, ...]
+    _function: Callable[[Sequence[float], Sequence[float]], list[float]] = field(repr=False)
+    _segments: int = field(repr=False)
+    _rows: int = field(repr=False)
+
+    def build(
+        self,
+        name: str,
+        durations: Sequence[float],
+        values: Sequence[float],
+        *,
+        distance: float,
+        limits: Mapping[str, float],
+    ) -> Law:
+        """The law of these numbers: :meth:`Law.from_pieces` on the pieces they fill in.
+
+        Parameters
+        ----------
+        name : str
+            Law name.
+        durations : sequence of float
+            The durations the pieces refer to (s); every kept piece's duration > 0.
+        values : sequence of float
+            The values the coefficients and start values refer to.
+        distance : float
+            The distance the pieces move (checked on integration, as there).
+        limits : mapping
+            Limits recorded on the law.
+
+        Returns
+        -------
+        Law
+        """
+        out = self._function(durations, values)
+        end = out[-1]
+        m = self._segments
+        if not m:
+            return Law._trusted(
+                name, np.zeros(1), np.zeros((1, 0)), 0.0, limits, None, np.zeros(0)
+            )
+        if not math.isclose(end, distance, rel_tol=1e-9, abs_tol=1e-300):
+            raise AssertionError(f"{name}: integrated end {end!r} != distance {distance!r}")
+        buffer = np.array(out)
+        buffer.setflags(write=False)  # and so every view of it
+        law = object.__new__(Law)
+        law.__dict__.update(
+            name=name, breaks=buffer[: m + 1],
+            coeffs=buffer[2 * m + 1 : -1].reshape(self._rows, m), distance=float(distance),
+            limits=MappingProxyType(dict(limits)), harmonic=None,
+            durations=buffer[m + 1 : 2 * m + 1],
+        )
+        return law
+
+
+def integration_program(top: int, pieces: Sequence[PieceRef]) -> IntegrationProgram:
+    """Compile :meth:`Law.from_pieces` for one structure of polynomial pieces.
+
+    Parameters
+    ----------
+    top : int
+        Order of the derivative the pieces give (1..4 for the laws; any box cascade).
+    pieces : sequence of (int or None, tuple, tuple)
+        Per piece: the index of its duration in ``durations`` (``None`` for a piece
+        of zero duration, whose start values still apply), the coefficients of its
+        top derivative in ascending powers, and its start values as
+        ``(order, coefficient)`` pairs. A coefficient is ``None`` (exactly zero) or
+        ``(index, negate)``: ``values[index]`` of the call, negated if ``negate``.
+
+    Returns
+    -------
+    IntegrationProgram
+        ``program.build(name, durations, values, distance=..., limits=...)`` equals
+        ``Law.from_pieces`` on the same pieces, to the last bit but for the sign of
+        a zero coefficient.
+    """
+    top = check_integer("top", top, minimum=1, maximum=len(_INTEGRATION_FACTORS) - 1)
+    pieces = tuple(
+        (duration, tuple(poly), tuple(start)) for duration, poly, start in pieces
+    )
+    source, segments, rows = _program_source(top, pieces)
+    namespace: dict[str, object] = {"_round_down": _round_down}
+    exec(source, namespace)  # built from numbers and indices only
+    function = cast(Callable[[Sequence[float], Sequence[float]], list[float]],
+                    namespace["program"])
+    return IntegrationProgram(top, pieces, function, segments, rows)
+
+
 def _evaluate_chunk(
     out: np.ndarray,
     orders: Sequence[int],
@@ -345,15 +550,13 @@ class Law:
         durations: np.ndarray,
     ) -> None:
         for array in (breaks, coeffs, harmonic, durations):
-            if array is not None:
+            if array is not None and array.flags.writeable:
                 array.setflags(write=False)
-        set_field = object.__setattr__
-        set_field(self, "breaks", breaks)
-        set_field(self, "coeffs", coeffs)
-        set_field(self, "distance", float(distance))
-        set_field(self, "limits", MappingProxyType(dict(limits)))
-        set_field(self, "harmonic", harmonic)
-        set_field(self, "durations", durations)
+        # the frozen fields, written once (a dataclass field lives in the instance dict)
+        self.__dict__.update(
+            breaks=breaks, coeffs=coeffs, distance=float(distance),
+            limits=MappingProxyType(dict(limits)), harmonic=harmonic, durations=durations,
+        )
 
     @classmethod
     def _trusted(
@@ -368,7 +571,7 @@ class Law:
     ) -> Law:
         """Construct from arrays already known to be valid (the generators' path)."""
         law = object.__new__(cls)
-        object.__setattr__(law, "name", name)
+        law.__dict__["name"] = name
         law._set(breaks, coeffs, distance, limits, harmonic, durations)
         return law
 

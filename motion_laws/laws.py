@@ -22,6 +22,7 @@ To build a law for a prescribed duration keeping its shape, use
 
 from __future__ import annotations
 
+import functools
 import math
 import sys
 from collections.abc import Callable, Mapping, Sequence
@@ -39,9 +40,11 @@ from ._validation import (
     check_optional_limit,
     check_real,
 )
-from .law import Law, Segment, check_law
+from .law import IntegrationProgram, Law, Segment, ValueRef, check_law, integration_program
 from .planning import (
     SnapPlan,
+    bang_bang_widths,
+    jerk_widths,
     plan_bang_bang_acceleration,
     plan_jerk_limited,
     plan_snap_limited,
@@ -112,47 +115,63 @@ def law_from_plan(name: str, plan: CascadePlan, limits: Mapping[str, float]) -> 
             f"law_from_plan takes the plan of a single move, got distance of shape "
             f"{plan.distance.shape}"
         )
-    distance = float(plan.distance)
-    widths = plan.widths.tolist()
+    return _cascade_law(name, float(plan.distance), plan.widths.tolist(), limits)
+
+
+def _cascade_law(
+    name: str, distance: float, widths: list[float], limits: Mapping[str, float]
+) -> Law:
+    """:func:`law_from_plan` on the plan's numbers (its Notes)."""
     n = len(widths)
     if distance == 0.0:
         return Law.from_segments(name, [], top=n, distance=0.0, limits=limits)
     # lengths[i]: the segment that follows a subset whose lowest absent width is w_i
     lengths = []
-    for i, w in enumerate(widths):
-        if i == n - 1:
-            lengths.append(w)
-            continue
-        length = math.fsum([w, *(-x for x in widths[i + 1 :])])
+    kept = 0  # bit i: plateau i kept
+    for i in range(n - 1):
+        w = widths[i]
+        # correctly rounded: a difference of two widths is fsum's own result
+        length = w - widths[-1] if i == n - 2 else math.fsum([w, *[-x for x in widths[i + 1 :]]])
         if length < -1e-9 * w:
             raise ParameterError(
                 f"plan widths must be ordered so that w_k >= w_(k+1) + ... + w_n, got {widths!r}"
             )
         # a tie up to the rounding of the planner's closed forms: no plateau at all
-        lengths.append(length if length > _TIE * w else 0.0)
+        if length > _TIE * w:
+            kept |= 1 << i
+        else:
+            length = 0.0
+        lengths.append(length)
+    lengths.append(widths[-1])
+    if widths[-1] > 0.0:
+        kept |= 1 << (n - 1)
     heights = []  # D / (w_1 ... w_k), k = 1..n
     product = 1.0
     for w in widths:
         product *= w
         heights.append(distance / product)
-    top = heights[-1]
-    values = {1: (top,), 0: (0.0,), -1: (-top,)}
-    durations: list[float] = []
-    polys: list[tuple[float, ...]] = []
-    starts: list[dict[int, float] | None] = []
+    program = _cascade_program(n, kept)
+    return program.build(name, lengths, heights, distance=distance, limits=limits)
+
+
+@functools.cache
+def _cascade_program(n: int, kept: int) -> IntegrationProgram:
+    """The integration of an ``n``-box cascade whose plateau ``i`` is kept where bit ``i``
+    of ``kept`` is set.
+
+    The pieces of :func:`law_from_plan` (its Notes) with durations ``lengths`` and
+    values ``heights``: the order-``n`` derivative is ``0`` or ``+-heights[n - 1]``
+    and the plateaus start at ``+-heights[k - 1]``, the levels above at ``0``.
+    """
+    pieces = []
     for i, sign, order, order_sign in cascade_structure(n):
-        durations.append(lengths[i])
-        polys.append(values[sign])
+        poly = (None if sign == 0 else (n - 1, sign < 0),)
+        start: tuple[tuple[int, ValueRef], ...] = ()
         if order:
-            start = dict.fromkeys(range(order + 1, n), 0.0)
-            start[order] = heights[order - 1] if order_sign > 0 else -heights[order - 1]
-            starts.append(start)
-        else:
-            starts.append(None)
-    full = len(durations)
-    return Law.from_pieces(
-        name, n, durations, polys, [None] * full, starts, distance=distance, limits=limits
-    )
+            start = ((order, (order - 1, order_sign < 0)),
+                     *((k, None) for k in range(order + 1, n)))
+        pieces.append((i if kept >> i & 1 else None, poly, start))
+    return integration_program(n, pieces)
 
 
 def law_from_snap_plan(name: str, plan: SnapPlan, limits: Mapping[str, float]) -> Law:
@@ -208,6 +227,11 @@ def bang_bang_acceleration(distance: float, *, a_max: float, v_max: float | None
     ``+A_m`` for ``v/A_m``, cruise at ``v = min(V_m, sqrt(A_m |D|))``, then
     ``-A_m`` (paper eqs. 7-9). ``T_f = |D|/v + v/A_m``.
     """
+    scalars = plain_scalars(distance, (a_max,), v_max)
+    if scalars is not None:  # one valid move as plain numbers: no plan arrays
+        _, a, v_lim = scalars
+        return _cascade_law("bang_bang_acceleration", float(distance),
+                            bang_bang_widths(*scalars), {"a_max": a, "v_max": v_lim})
     _single_move(distance=distance, a_max=a_max, v_max=v_max)
     plan = plan_bang_bang_acceleration(distance, a_max=a_max, v_max=v_max)
     return law_from_plan("bang_bang_acceleration", plan, _limits(a_max=a_max, v_max=v_max))
@@ -238,6 +262,11 @@ def jerk_limited(
     A step through boxes of widths ``D/v, v/a, a/J_m`` (paper §3.1; see docs/theory.md, §4);
     see :func:`motion_laws.planning.plan_jerk_limited` for the degenerate cases.
     """
+    scalars = plain_scalars(distance, (a_max, j_max), v_max)
+    if scalars is not None:  # one valid move as plain numbers: no plan arrays
+        _, a, j, v_lim = scalars
+        return _cascade_law("jerk_limited", float(distance),
+                            jerk_widths(*scalars), {"a_max": a, "j_max": j, "v_max": v_lim})
     _single_move(distance=distance, a_max=a_max, j_max=j_max, v_max=v_max)
     plan = plan_jerk_limited(distance, a_max=a_max, j_max=j_max, v_max=v_max)
     return law_from_plan("jerk_limited", plan, _limits(a_max=a_max, j_max=j_max, v_max=v_max))

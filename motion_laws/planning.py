@@ -88,6 +88,25 @@ def _jerk_widths(dist, a, j, v_lim, ops):  # arrays with _ArrayOps, floats with 
     return [w1, w2, w3]
 
 
+def bang_bang_widths(dist: float, a: float, v_lim: float) -> list[float]:
+    """Widths of :func:`plan_bang_bang_acceleration` for one move given as floats.
+
+    ``[|D|, a_max, v_lim]`` as :func:`~motion_laws._cascade.plain_scalars` returns them;
+    all zero for a zero distance. The same operations as the planner's scalar path.
+    """
+    return _bang_bang_widths(dist, a, v_lim, _ScalarOps) if dist > 0 else [0.0, 0.0]
+
+
+def jerk_widths(dist: float, a: float, j: float, v_lim: float) -> list[float]:
+    """Widths of :func:`plan_jerk_limited` for one move given as floats.
+
+    ``[|D|, a_max, j_max, v_lim]`` as :func:`~motion_laws._cascade.plain_scalars`
+    returns them; all zero for a zero distance. The same operations as the planner's
+    scalar path.
+    """
+    return _jerk_widths(dist, a, j, v_lim, _ScalarOps) if dist > 0 else [0.0, 0.0, 0.0]
+
+
 def plan_bang_bang_acceleration(
     distance: np.ndarray | float,
     *,
@@ -117,9 +136,7 @@ def plan_bang_bang_acceleration(
     """
     scalars = plain_scalars(distance, (a_max,), v_max)
     if scalars is not None:
-        dist, a, v_lim = scalars
-        widths = _bang_bang_widths(dist, a, v_lim, _ScalarOps) if dist > 0 else [0.0, 0.0]
-        return _scalar_plan(float(distance), widths)
+        return _scalar_plan(float(distance), bang_bang_widths(*scalars))
     d, a_arr, v_arr = broadcast(
         distance=check_distance("distance", distance),
         a_max=check_limit("a_max", a_max),
@@ -165,9 +182,7 @@ def plan_jerk_limited(
     """
     scalars = plain_scalars(distance, (a_max, j_max), v_max)
     if scalars is not None:
-        dist, a, j, v_lim = scalars
-        widths = _jerk_widths(dist, a, j, v_lim, _ScalarOps) if dist > 0 else [0.0, 0.0, 0.0]
-        return _scalar_plan(float(distance), widths)
+        return _scalar_plan(float(distance), jerk_widths(*scalars))
     d, a_arr, j_arr, v_arr = broadcast(
         distance=check_distance("distance", distance),
         a_max=check_limit("a_max", a_max),
