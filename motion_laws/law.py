@@ -422,6 +422,41 @@ def integration_program(top: int, pieces: Sequence[PieceRef]) -> IntegrationProg
     return IntegrationProgram(top, pieces, function, segments, rows)
 
 
+def _harmonic_terms(
+    w: float | np.ndarray, hc: float | np.ndarray, hs: float | np.ndarray, u: np.ndarray,
+    scratch: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """``hc cos(W u) + hs sin(W u)`` and ``hs cos(W u) - hc sin(W u)``.
+
+    Notes
+    -----
+    With ``t = tan(W u / 2)``, ``cos(W u) = (1 - t)(1 + t) / (1 + t^2)`` and
+    ``sin(W u) = 2 t / (1 + t^2)``: one tangent in place of a cosine and a sine, at
+    half their cost. The map from ``t`` is well conditioned everywhere, ``t -> inf``
+    (``W u`` an odd multiple of ``pi``) included, where it tends to ``(-1, 0)`` with
+    errors of order ``1 / t^2`` and ``1 / t``; the error is within a few units in the
+    last place of the amplitude ``|hc| + |hs|``, as with the direct cosine and sine
+    (``tan`` reduces ``W u / 2`` exactly as they reduce ``W u``). ``t^2`` cannot
+    overflow: ``|t| <= 1 / (ulp(pi/2) / 2)``, about 1e16, for any double.
+    """
+    t = np.multiply(0.5 * w, u, out=scratch)  # exactly half of W u
+    np.tan(t, out=t)
+    inverse = t * t
+    inverse += 1.0
+    np.reciprocal(inverse, out=inverse)
+    cos_wu = (1.0 - t) * (1.0 + t)
+    cos_wu *= inverse
+    t *= inverse
+    t += t  # sin(W u), exactly twice t / (1 + t^2)
+    sin_wu = t
+    # d^r/du^r [hc cos(Wu) + hs sin(Wu)] = W^r (value, slope, -value, -slope)[r % 4]
+    value = hc * cos_wu
+    value += hs * sin_wu
+    slope = hs * cos_wu
+    slope -= hc * sin_wu
+    return value, slope
+
+
 def _evaluate_chunk(
     out: np.ndarray,
     orders: Sequence[int],
@@ -453,12 +488,7 @@ def _evaluate_chunk(
     if terms is None:
         return
     w, hc, hs = terms
-    theta = np.multiply(w, u, out=scratch)
-    cos_wu = np.cos(theta)
-    sin_wu = np.sin(theta, out=theta)
-    # d^r/du^r [hc cos(Wu) + hs sin(Wu)] = W^r (value, slope, -value, -slope)[r % 4]
-    value = hc * cos_wu + hs * sin_wu
-    slope = hs * cos_wu - hc * sin_wu
+    value, slope = _harmonic_terms(w, hc, hs, u, scratch)
     power, reached = 1.0, 0
     for row, order in sorted(enumerate(orders), key=lambda item: item[1]):
         while reached < order:
