@@ -20,7 +20,9 @@ from ._validation import SUPPORTED_MAGNITUDES, check_integer
 __all__ = [
     "REAL_TYPES",
     "TINY",
+    "ArrayOps",
     "CascadePlan",
+    "ScalarOps",
     "broadcast",
     "cascade_structure",
     "plain_scalars",
@@ -78,18 +80,31 @@ _LOW, _HIGH = SUPPORTED_MAGNITUDES
 TINY = 5e-324
 
 
+def _plain(value: object) -> float | None:
+    """``value`` as a float if it is one real number (a Python or numpy real, or a 0-d
+    real array; not a bool), else ``None``."""
+    if type(value) in REAL_TYPES:
+        return float(value)  # type: ignore[arg-type]  # a float, int or np.float64
+    if isinstance(value, (np.floating, np.integer)) or (
+        isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "fiu"
+    ):
+        return float(value)
+    return None
+
+
 def plain_scalars(
     distance: object, limits: tuple[object, ...], v_max: object
 ) -> list[float] | None:
     """``[|D|, *limits, v_lim]`` as floats for one valid move given as plain numbers.
 
-    ``None`` when any input is an array, of another type, or invalid: the caller then
-    runs the full checks, which raise the documented errors. A distance or a limit
-    out of :data:`~motion_laws.SUPPORTED_MAGNITUDES` is invalid here.
+    ``None`` when any input is an array of more than one number, of another type, or
+    invalid: the caller then runs the full checks, which raise the documented errors. A
+    distance or a limit out of :data:`~motion_laws.SUPPORTED_MAGNITUDES` is invalid here.
     """
-    if type(distance) not in REAL_TYPES:
+    dist = _plain(distance)
+    if dist is None:
         return None
-    dist = abs(float(distance))  # type: ignore[arg-type]  # a float, int or np.float64
+    dist = abs(dist)
     if dist != 0.0 and not _LOW <= dist <= _HIGH:  # NaN fails too
         return None
     values = [dist]
@@ -97,13 +112,53 @@ def plain_scalars(
         if limit is None and len(values) == len(limits) + 1:
             values.append(math.inf)  # no velocity limit
             continue
-        if type(limit) not in REAL_TYPES:
-            return None
-        value = float(limit)  # type: ignore[arg-type]
-        if not _LOW <= value <= _HIGH:
+        value = _plain(limit)
+        if value is None or not _LOW <= value <= _HIGH:
             return None
         values.append(value)
     return values
+
+
+# A closed form written once over these operations runs either on numpy arrays (any
+# batch, with ArrayOps) or, for a single move given as plain numbers, on Python floats
+# (with ScalarOps): the same formula without the cost of numpy on 0-d arrays. Every
+# operation is correctly rounded or the same numpy function on both paths (``np.cbrt``
+# is not libm's ``cbrt``), so a scalar call and the same move inside a batch agree to
+# the last bit. ``where`` evaluates both of its operands on either path: a formula
+# keeps both finite, or lets the scalar path pick with a Python conditional.
+class ArrayOps:
+    """The operations of a closed form on numpy arrays."""
+
+    where = staticmethod(np.where)
+    minimum = staticmethod(np.minimum)
+    maximum = staticmethod(np.maximum)
+    sqrt = staticmethod(np.sqrt)
+    cbrt = staticmethod(np.cbrt)
+
+    @staticmethod
+    def ratio(x: np.ndarray, y: np.ndarray, otherwise: np.ndarray | float) -> np.ndarray:
+        """``x / y`` where ``y != 0``, else ``otherwise`` (under ``np.errstate``)."""
+        return np.where(y != 0, x / y, otherwise)
+
+
+class ScalarOps:
+    """The same operations on Python floats."""
+
+    @staticmethod
+    def where(condition: bool, x: float, y: float) -> float:
+        return x if condition else y
+
+    minimum = staticmethod(min)
+    maximum = staticmethod(max)
+    sqrt = staticmethod(math.sqrt)
+
+    @staticmethod
+    def cbrt(x: float) -> float:
+        return float(np.cbrt(x))
+
+    @staticmethod
+    def ratio(x: float, y: float, otherwise: float) -> float:
+        return x / y if y != 0 else otherwise
 
 
 @functools.cache

@@ -12,13 +12,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._cascade import CascadePlan, broadcast
+from ._cascade import ArrayOps, CascadePlan, ScalarOps, broadcast
 from ._validation import check_distance, check_limit, check_optional_limit
 
-__all__ = ["cascade_widths", "plan_snap_cascade"]
+__all__ = ["cascade_widths", "plan_snap_cascade", "scalar_cascade_widths"]
 
 
-def _accel_at_velocity(v: np.ndarray, j: np.ndarray, s: np.ndarray) -> np.ndarray:
+def _accel_at_velocity(v, j, s, ops):  # arrays with ArrayOps, floats with ScalarOps
     """Acceleration ``a`` with ``v/a = h(a)``: the velocity ``v`` is reached with no ``a`` plateau.
 
     ``h(a)`` is the time to reach ``a``: ``a/j + j/s`` when ``a >= j^2/s``, else
@@ -28,34 +28,31 @@ def _accel_at_velocity(v: np.ndarray, j: np.ndarray, s: np.ndarray) -> np.ndarra
     """
     tau = j / s
     jerk_reached = v >= 2.0 * j * tau * tau
-    quad = 2.0 * v * j / (j * tau + np.sqrt((j * tau) ** 2 + 4.0 * v * j))
-    return np.where(jerk_reached, quad, np.cbrt(v * v * s / 4.0))
+    jt = j * tau
+    quad = 2.0 * v * j / (jt + ops.sqrt(jt * jt + 4.0 * v * j))
+    return ops.where(jerk_reached, quad, ops.cbrt(v * v * s / 4.0))
 
 
-def _unlimited_velocity(
-    dist: np.ndarray, a_lim: np.ndarray, j_lim: np.ndarray, s: np.ndarray
-) -> np.ndarray:
+def _unlimited_velocity(dist, a_lim, j_lim, s, ops):  # arrays or floats, as ops
     """Peak velocity of the move with no velocity limit (``w_1 = w_2 + w_3 + w_4``)."""
     tau = j_lim / s
     jerk_at_a = a_lim * s >= j_lim * j_lim
-    with np.errstate(invalid="ignore"):
-        h_a = np.where(jerk_at_a, a_lim / j_lim + tau, 2.0 * np.sqrt(a_lim / s))
+    h_a = ops.where(jerk_at_a, a_lim / j_lim + tau, 2.0 * ops.sqrt(a_lim / s))
     # (i) a_max reached: v^2/a + v h(a) = D, positive root without cancellation.
-    v_acc = 2.0 * dist / (h_a + np.sqrt(h_a * h_a + 4.0 * dist / a_lim))
+    v_acc = 2.0 * dist / (h_a + ops.sqrt(h_a * h_a + 4.0 * dist / a_lim))
     # (ii) j_max reached, a_max not: u = w_3 + w_4 solves u^2 (u - tau) = D / (2 j);
-    # Cardano with only positive terms: u = tau/3 + c + tau^2 / (9 c).
+    # Cardano with only positive terms: u = tau/3 + c + tau^2 / (9 c), c > 0.
     q = dist / (2.0 * j_lim)
-    t3 = tau**3 / 27.0
-    c = np.cbrt(t3 + 0.5 * q + np.sqrt(q * (t3 + 0.25 * q)))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        u = tau / 3.0 + c + tau * tau / (9.0 * c)
+    t3 = tau * tau * tau / 27.0
+    c = ops.cbrt(t3 + 0.5 * q + ops.sqrt(q * (t3 + 0.25 * q)))
+    u = tau / 3.0 + c + tau * tau / (9.0 * c)
     v_jerk = j_lim * (u - tau) * u
     # (iii) neither reached: widths (4w, 2w, w, w) with D = 8 s w^4.
-    w = np.sqrt(np.sqrt(dist / (8.0 * s)))
-    v_snap = 2.0 * s * w**3
+    w = ops.sqrt(ops.sqrt(dist / (8.0 * s)))
+    v_snap = 2.0 * s * (w * w * w)
     d_a = 2.0 * a_lim * h_a * h_a
-    d_j = 8.0 * s * tau**4
-    return np.where(dist >= d_a, v_acc, np.where(dist >= d_j, v_jerk, v_snap))
+    d_j = 8.0 * s * ((tau * tau) * (tau * tau))
+    return ops.where(dist >= d_a, v_acc, ops.where(dist >= d_j, v_jerk, v_snap))
 
 
 def plan_snap_cascade(
@@ -141,19 +138,31 @@ def cascade_widths(
 
     Shape ``dist.shape + (4,)``; the rows of zero distance are zero.
     """
-    v_star = _unlimited_velocity(dist, a_lim, j_lim, s)
-    v_tied = v_star < v_lim
-    v = np.where(v_tied, v_star, v_lim)
-    a_star = _accel_at_velocity(v, j_lim, s)
-    a_tied = a_star < a_lim
-    a = np.where(a_tied, a_star, a_lim)
-    j_tied = a * s < j_lim * j_lim
     moving = dist > 0
     with np.errstate(invalid="ignore", divide="ignore"):
-        w_tri = np.sqrt(a / s)
-        w4 = np.where(j_tied, w_tri, j_lim / s)
-        w3 = np.where(j_tied, w_tri, a / j_lim)
-        w2 = np.where(a_tied, w3 + w4, v / a)
-        w1 = np.where(v_tied, w2 + w3 + w4, dist / v)
-    widths = np.stack([w1, w2, w3, w4], axis=-1)
+        widths = np.stack(_widths(dist, a_lim, j_lim, s, v_lim, ArrayOps), axis=-1)
     return np.where(moving[..., None], widths, 0.0)
+
+
+def scalar_cascade_widths(
+    dist: float, a_lim: float, j_lim: float, s: float, v_lim: float
+) -> list[float]:
+    """:func:`cascade_widths` of one move given as floats (``dist > 0``), to the last bit."""
+    return _widths(dist, a_lim, j_lim, s, v_lim, ScalarOps)
+
+
+def _widths(dist, a_lim, j_lim, s, v_lim, ops):  # arrays or floats (dist > 0), as ops
+    """``[w_1, w_2, w_3, w_4]`` of :func:`plan_snap_cascade` (its Notes)."""
+    v_star = _unlimited_velocity(dist, a_lim, j_lim, s, ops)
+    v_tied = v_star < v_lim
+    v = ops.where(v_tied, v_star, v_lim)
+    a_star = _accel_at_velocity(v, j_lim, s, ops)
+    a_tied = a_star < a_lim
+    a = ops.where(a_tied, a_star, a_lim)
+    j_tied = a * s < j_lim * j_lim
+    w_tri = ops.sqrt(a / s)
+    w4 = ops.where(j_tied, w_tri, j_lim / s)
+    w3 = ops.where(j_tied, w_tri, a / j_lim)
+    w2 = ops.where(a_tied, w3 + w4, v / a)
+    w1 = ops.where(v_tied, w2 + w3 + w4, dist / v)
+    return [w1, w2, w3, w4]

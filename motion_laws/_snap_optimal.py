@@ -51,12 +51,13 @@ to about 1.5e-4: the bound of this corner (the 4.5e-5 stated before came from a
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from ._cascade import broadcast, cascade_structure
-from ._snap import cascade_widths
+from ._cascade import ArrayOps, ScalarOps, broadcast, cascade_structure, plain_scalars
+from ._snap import cascade_widths, scalar_cascade_widths
 from ._validation import (
     check_distance,
     check_integer,
@@ -64,7 +65,7 @@ from ._validation import (
     check_optional_limit,
 )
 
-__all__ = ["SnapPlan", "plan_snap_limited"]
+__all__ = ["SnapPlan", "phase_states", "plan_snap_limited", "scalar_phases"]
 
 #: Number of snap phases of every plan.
 PHASES = 15
@@ -106,26 +107,8 @@ class SnapPlan:
         """
         dur = np.moveaxis(self.durations, -1, 0)
         snp = np.moveaxis(self.snap, -1, 0)
-        shape = dur.shape[1:]
-        j = np.zeros(shape)
-        a = np.zeros(shape)
-        v = np.zeros(shape)
-        x = np.zeros(shape)
-        out = []
-        j_scale = np.zeros(shape)
-        a_scale = np.zeros(shape)
-        for h, u in zip(dur, snp, strict=True):
-            flat = (u == 0) & (h > 0)
-            j = np.where(flat & (np.abs(j) <= _ZERO * j_scale), 0.0, j)
-            a = np.where(flat & (j == 0) & (np.abs(a) <= _ZERO * a_scale), 0.0, a)
-            out.append(np.stack([j, a, v, x]))
-            x = x + h * (v + h * (a / 2 + h * (j / 6 + h * u / 24)))
-            v = v + h * (a + h * (j / 2 + h * u / 6))
-            a = a + h * (j + h * u / 2)
-            j = j + h * u
-            j_scale = np.maximum(j_scale, np.abs(j))
-            a_scale = np.maximum(a_scale, np.abs(a))
-        out.append(np.stack([j, a, v, x]))
+        zero = np.zeros(dur.shape[1:])
+        out = [np.stack(state) for state in phase_states(dur, snp, zero, ArrayOps)]
         return np.moveaxis(np.stack(out), 0, -1)
 
     def peak(self, order: int) -> np.ndarray:
@@ -144,18 +127,59 @@ class SnapPlan:
                 inside = (t > 0) & (t < h)
                 val = np.where(inside, np.abs(a0 + t * (j0 + t * u / 2)), 0.0)
                 return np.maximum(np.abs(a).max(axis=-1), val.max(axis=-1))
-            v0 = v[..., :-1]
             best = np.abs(v).max(axis=-1)
-            # zeros of a0 + j0 t + u t^2/2 inside the phase
-            disc = j0 * j0 - 2.0 * u * a0
-            root = np.sqrt(np.maximum(disc, 0.0))
-            cands = [np.where(u != 0, (-j0 + root) / u, -1.0),
-                     np.where(u != 0, (-j0 - root) / u, np.where(j0 != 0, -a0 / j0, -1.0))]
-            for t in cands:
-                inside = (t > 0) & (t < h) & (disc >= 0)
-                vt = v0 + t * (a0 + t * (j0 / 2 + t * u / 6))
-                best = np.maximum(best, np.where(inside, np.abs(vt), 0.0).max(axis=-1))
+            for value in _velocity_extrema(v[..., :-1], a0, j0, u, h, ArrayOps):
+                best = np.maximum(best, value.max(axis=-1))
             return best
+
+
+def phase_states(durations, snaps, zero, ops, *, full=True):  # arrays or floats, as ops
+    """Jerk, acceleration, velocity, position at each phase boundary (:meth:`SnapPlan.states`).
+
+    ``durations`` and ``snaps`` iterate over the phases (rows of arrays, or floats);
+    ``zero`` is the rest state (an array of the batch's shape, or ``0.0``). Yields
+    ``(j, a, v, x)`` at the ``K + 1`` boundaries; without ``full``, ``v`` and ``x``
+    are not integrated (they stay ``zero``), which leaves ``j`` and ``a`` the same.
+    """
+    j = a = v = x = j_scale = a_scale = zero
+    for h, u in zip(durations, snaps, strict=True):
+        flat = (u == 0) & (h > 0)
+        j = ops.where(flat & (abs(j) <= _ZERO * j_scale), 0.0, j)
+        a = ops.where(flat & (j == 0) & (abs(a) <= _ZERO * a_scale), 0.0, a)
+        yield j, a, v, x
+        if full:
+            x = x + h * (v + h * (a / 2 + h * (j / 6 + h * u / 24)))
+            v = v + h * (a + h * (j / 2 + h * u / 6))
+        a = a + h * (j + h * u / 2)
+        j = j + h * u
+        j_scale = ops.maximum(j_scale, abs(j))
+        a_scale = ops.maximum(a_scale, abs(a))
+    yield j, a, v, x
+
+
+def _velocity_extrema(v0, a0, j0, u, h, ops):  # arrays or floats, as ops
+    """``|v|`` at the zeros ``t`` of ``a0 + j0 t + u t^2/2`` inside each phase, else 0.
+
+    The phase starts in the state ``(j0, a0, v0)`` with snap ``u`` and lasts ``h``.
+    """
+    disc = j0 * j0 - 2.0 * u * a0
+    root = ops.sqrt(ops.maximum(disc, 0.0))
+    values = []
+    for t in (ops.ratio(-j0 + root, u, -1.0),
+              ops.ratio(-j0 - root, u, ops.ratio(-a0, j0, -1.0))):
+        inside = (t > 0) & (t < h) & (disc >= 0)
+        vt = v0 + t * (a0 + t * (j0 / 2 + t * u / 6))
+        values.append(ops.where(inside, abs(vt), 0.0))
+    return values
+
+
+def _scalar_peak_velocity(durations: list[float], snaps: list[float]) -> float:
+    """``SnapPlan.peak(1)`` of one move's phases given as floats, to the last bit."""
+    states = list(phase_states(durations, snaps, 0.0, ScalarOps))
+    best = max(abs(state[2]) for state in states)
+    for (j0, a0, v0, _), h, u in zip(states, durations, snaps, strict=False):
+        best = max(best, *_velocity_extrema(v0, a0, j0, u, h, ScalarOps))
+    return best
 
 
 def _kappa(tau):
@@ -176,12 +200,13 @@ def _moments(p, q1, c, m, q2, tau, s):
     e = tau * r
     area = p * (rp + q1)
     y = rp + q1 / 2 + c + r + q2 + e
-    sig = ((rp + q1) ** 2 + rp * rp) / 12.0
+    rq = rp + q1
+    sig = (rq * rq + rp * rp) / 12.0
     m0 = m * (q2 + r / 2)
     m1 = m * (q2 * q2 / 2 + q2 * r / 2 + r * r / 6)
-    m2 = m * (q2**3 / 3 + q2 * q2 * r / 2 + q2 * r * r / 3 + r**3 / 12)
+    m2 = m * (q2 * q2 * q2 / 3 + q2 * q2 * r / 2 + q2 * r * r / 3 + r * r * r / 12)
     n1 = m1 + e * m0 + e * e * (m / 2 - s * e / 6)
-    n2 = m2 + 2 * e * m1 + e * e * m0 + e**3 * (m / 3 - s * e / 12)
+    n2 = m2 + 2 * e * m1 + e * e * m0 + e * e * e * (m / 3 - s * e / 12)
     dist = area * (y * y + sig) - n2
     vel = area * y - n1
     return dist, vel
@@ -204,6 +229,64 @@ def _bisect(fun, lo, hi, iters=200, upper=False):
 _Pulses = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
 
+def _pulse_bounds(dist, a_lim, j_lim, s, tau, ops):  # arrays or floats, as ops
+    """The class of the half move of tail ``tau`` and the pulses where ``a_max`` is reached.
+
+    Returns ``kappa``, ``sqrt(kappa)``, the pulses ``(p, q1, m, q2)`` and distance
+    ``d_a`` with ``a_max`` reached and no gap, the snap-only distance of unit pulse
+    ``unit`` and the class (1..4, see :func:`_pulses`).
+    """
+    kap = _kappa(tau)
+    sk = ops.sqrt(kap)
+    sq = ops.sqrt(a_lim * s)
+    jerk_at_a = sq >= j_lim
+    p_a = ops.minimum(sq, j_lim)
+    q1_a = ops.where(jerk_at_a, ops.maximum(a_lim / j_lim - j_lim / s, 0.0), 0.0)
+    trough_at_j = sq > sk * j_lim
+    m_a = ops.where(trough_at_j, j_lim, sq / sk)
+    q2_a = ops.where(
+        trough_at_j, ops.maximum((a_lim - kap * j_lim * j_lim / s) / j_lim, 0.0), 0.0
+    )
+    zero = 0.0 * dist
+    d_a, _ = _moments(p_a, q1_a, zero, m_a, q2_a, tau, s)
+    unit, _ = _moments(1.0, 0.0, 0.0, 1.0 / sk, 0.0, tau, 1.0)  # D = unit s rp^4
+    pulse = sk * j_lim / s
+    d_1 = s * unit * ((pulse * pulse) * (pulse * pulse))
+    d_2, _ = _moments(j_lim, zero, zero, j_lim, (1 - kap) * j_lim / s, tau, s)
+    cls = ops.where(dist >= d_a, 4, ops.where(dist <= d_1, 1, ops.where(dist <= d_2, 2, 3)))
+    return kap, sk, (p_a, q1_a, m_a, q2_a), d_a, unit, cls
+
+
+def _snap_only(dist, s, unit, sk, ops):
+    """Class 1 (snap only): ``(p, m)`` of ``D = unit s (p/s)^4``, ``m = p / sqrt(kappa)``."""
+    rp = ops.sqrt(ops.sqrt(dist / (s * unit)))
+    p = s * rp
+    return p, p / sk
+
+
+def _trough_q2(pp, kk, jj, ss, ops):
+    """Class 2: the half-plateau ``q2`` of the trough at ``j_max`` for the pulse ``pp``."""
+    return ops.maximum(pp * pp - kk * jj * jj, 0.0) / (ss * jj)
+
+
+def _class2_excess(pp, jj, ss, dd, tt, kk, ops):
+    """Class 2: the half move's distance beyond ``D`` with pulse ``pp``, trough ``j_max``."""
+    return _moments(pp, 0.0, 0.0, jj, _trough_q2(pp, kk, jj, ss, ops), tt, ss)[0] - dd
+
+
+def _class3_excess(qq, jj, ss, dd, tt, kk):
+    """Class 3: the half move's distance beyond ``D`` with ``p = m = j_max``, plateau ``qq``."""
+    return _moments(jj, qq, 0.0, jj, qq + (1 - kk) * (jj / ss), tt, ss)[0] - dd
+
+
+def _gap(dist, a_lim, s, tau, pulses_a, d_a, ops):
+    """Class 4 (``a_max`` reached): the gap ``c``, root of a quadratic without cancellation."""
+    p_a, q1_a, m_a, q2_a = pulses_a
+    y = p_a / s + q1_a / 2 + m_a / s + q2_a + tau * m_a / s
+    extra = ops.maximum(dist - d_a, 0.0) / a_lim
+    return extra / (ops.sqrt(y * y + extra) + y)
+
+
 def _pulses(dist, a_lim, j_lim, s, tau) -> _Pulses:
     """Pulse parameters ``(p, q1, c, m, q2)`` of the fastest half move of tail ``tau``.
 
@@ -211,29 +294,11 @@ def _pulses(dist, a_lim, j_lim, s, tau) -> _Pulses:
     snap only (``m = p / sqrt(kappa)``), ``m = j_max`` with ``p`` free, ``p = m = j_max``
     with ``q1`` free, and ``a_max`` reached with the gap ``c`` free.
     """
-    kap = _kappa(tau)
-    sk = np.sqrt(kap)
-    sq = np.sqrt(a_lim * s)
-    jerk_at_a = sq >= j_lim
-    p_a = np.minimum(sq, j_lim)
-    q1_a = np.where(jerk_at_a, np.maximum(a_lim / j_lim - j_lim / s, 0.0), 0.0)
-    trough_at_j = sq > sk * j_lim
-    m_a = np.where(trough_at_j, j_lim, sq / sk)
-    q2_a = np.where(
-        trough_at_j, np.maximum((a_lim - kap * j_lim * j_lim / s) / j_lim, 0.0), 0.0
-    )
-    zero = np.zeros_like(dist)
-    d_a, _ = _moments(p_a, q1_a, zero, m_a, q2_a, tau, s)
-    unit, _ = _moments(1.0, 0.0, 0.0, 1.0 / sk, 0.0, tau, 1.0)  # D = unit s rp^4
-    d_1 = s * unit * (sk * j_lim / s) ** 4
-    d_2, _ = _moments(j_lim, zero, zero, j_lim, (1 - kap) * j_lim / s, tau, s)
-    cls = np.where(dist >= d_a, 4, np.where(dist <= d_1, 1, np.where(dist <= d_2, 2, 3)))
+    kap, sk, pulses_a, d_a, unit, cls = _pulse_bounds(dist, a_lim, j_lim, s, tau, ArrayOps)
     tau = np.broadcast_to(tau, dist.shape)
     kap = np.broadcast_to(kap, dist.shape)
     # 1: snap only
-    rp = np.sqrt(np.sqrt(dist / (s * unit)))
-    p = s * rp
-    m = p / sk
+    p, m = _snap_only(dist, s, unit, sk, ArrayOps)
     q1 = np.zeros_like(dist)
     c = np.zeros_like(dist)
     q2 = np.zeros_like(dist)
@@ -241,32 +306,21 @@ def _pulses(dist, a_lim, j_lim, s, tau) -> _Pulses:
     sel = cls == 2
     if np.any(sel):
         jj, ss, dd, tt, kk = j_lim[sel], s[sel], dist[sel], tau[sel], kap[sel]
-
-        def q2_of(pp):
-            return np.maximum(pp * pp - kk * jj * jj, 0.0) / (ss * jj)
-
-        def f(pp):
-            return _moments(pp, 0.0, 0.0, jj, q2_of(pp), tt, ss)[0] - dd
-
-        pp = _bisect(f, jj * np.sqrt(kk), jj.copy())
-        p[sel], m[sel], q2[sel] = pp, jj, q2_of(pp)
+        pp = _bisect(lambda pp: _class2_excess(pp, jj, ss, dd, tt, kk, ArrayOps),
+                     jj * np.sqrt(kk), jj.copy())
+        p[sel], m[sel], q2[sel] = pp, jj, _trough_q2(pp, kk, jj, ss, ArrayOps)
     # 3: p = m = j_max, q1 free (bracket: D >= 2 j q1^3 once q1 > 0)
     sel = cls == 3
     if np.any(sel):
         jj, ss, dd, tt, kk = j_lim[sel], s[sel], dist[sel], tau[sel], kap[sel]
-        w4 = jj / ss
-
-        def f(qq):
-            return _moments(jj, qq, 0.0, jj, qq + (1 - kk) * w4, tt, ss)[0] - dd
-
-        qq = _bisect(f, np.zeros_like(dd), np.cbrt(dd / (2 * jj)))
-        p[sel], m[sel], q1[sel], q2[sel] = jj, jj, qq, qq + (1 - kk) * w4
+        qq = _bisect(lambda qq: _class3_excess(qq, jj, ss, dd, tt, kk),
+                     np.zeros_like(dd), np.cbrt(dd / (2 * jj)))
+        p[sel], m[sel], q1[sel], q2[sel] = jj, jj, qq, qq + (1 - kk) * (jj / ss)
     # 4: a_max reached, gap c from the quadratic in c, written without cancellation
     sel = cls == 4
     if np.any(sel):
-        y = p_a / s + q1_a / 2 + m_a / s + q2_a + tau * m_a / s
-        extra = np.maximum(dist - d_a, 0.0) / a_lim
-        c_a = extra / (np.sqrt(y * y + extra) + y)
+        p_a, q1_a, m_a, q2_a = pulses_a
+        c_a = _gap(dist, a_lim, s, tau, pulses_a, d_a, ArrayOps)
         p = np.where(sel, p_a, p)
         q1 = np.where(sel, q1_a, q1)
         m = np.where(sel, m_a, m)
@@ -275,12 +329,85 @@ def _pulses(dist, a_lim, j_lim, s, tau) -> _Pulses:
     return p, q1, c, m, q2
 
 
-def _pulse_phases(p, q1, c, m, q2, tau, s):
+def _scalar_pulses(
+    dist: float, a_lim: float, j_lim: float, s: float, tau: float
+) -> tuple[float, float, float, float, float]:
+    """:func:`_pulses` of one move given as floats, its roots by :func:`_root`."""
+    kap, sk, pulses_a, d_a, unit, cls = _pulse_bounds(dist, a_lim, j_lim, s, tau, ScalarOps)
+    if cls == 1:
+        p, m = _snap_only(dist, s, unit, sk, ScalarOps)
+        return p, 0.0, 0.0, m, 0.0
+    if cls == 2:
+        lo, hi = _root(lambda pp: _class2_excess(pp, j_lim, s, dist, tau, kap, ScalarOps),
+                       j_lim * math.sqrt(kap), j_lim)
+        pp = 0.5 * (lo + hi)
+        return pp, 0.0, 0.0, j_lim, _trough_q2(pp, kap, j_lim, s, ScalarOps)
+    if cls == 3:
+        lo, hi = _root(lambda qq: _class3_excess(qq, j_lim, s, dist, tau, kap),
+                       0.0, float(np.cbrt(dist / (2 * j_lim))))
+        qq = 0.5 * (lo + hi)
+        return j_lim, qq, 0.0, j_lim, qq + (1 - kap) * (j_lim / s)
+    p_a, q1_a, m_a, q2_a = pulses_a
+    return p_a, q1_a, _gap(dist, a_lim, s, tau, pulses_a, d_a, ScalarOps), m_a, q2_a
+
+
+def _root(fun, lo: float, hi: float, f_lo: float | None = None,
+          f_hi: float | None = None) -> tuple[float, float]:
+    """Bracket ``(lo, hi)``, a few units in the last place wide, of the root of increasing
+    ``fun`` on Python floats: :func:`_bisect` for one move, in fewer evaluations.
+
+    Anderson-Björck false position (superlinear, the bracket kept), each step at least
+    ``2 eps`` of the bracket's magnitude inside it, so that both ends close in; a
+    bisection whenever the bracket has not halved in three steps. As in
+    :func:`_bisect`, a root beyond an end gives that end. ``f_lo``, ``f_hi`` are the
+    values at the ends where known.
+    """
+    eps = 2.220446049250313e-16
+    f_lo = fun(lo) if f_lo is None else f_lo
+    if f_lo >= 0:
+        return lo, lo
+    f_hi = fun(hi) if f_hi is None else f_hi
+    if f_hi < 0:
+        return hi, hi
+    side = 0
+    widths = [hi - lo] * 3
+    for _ in range(200):
+        width = hi - lo
+        step = 2.0 * eps * max(abs(lo), abs(hi), 1e-300)
+        if width <= 2.0 * step:
+            break
+        if width > 0.5 * widths[-3]:
+            x = lo + 0.5 * width
+            side = 0
+        else:
+            x = lo - f_lo * (width / (f_hi - f_lo))
+            x = min(max(x, lo + step), hi - step)
+        widths.append(width)
+        fx = fun(x)
+        if fx == 0:
+            return x, x
+        if fx < 0:
+            if side < 0:  # the same end again: weigh the other down
+                scale = 1.0 - fx / f_lo
+                f_hi *= scale if scale > 0 else 0.5
+            lo, f_lo, side = x, fx, -1
+        else:
+            if side > 0:
+                scale = 1.0 - fx / f_hi
+                f_lo *= scale if scale > 0 else 0.5
+            hi, f_hi, side = x, fx, 1
+    return lo, hi
+
+
+def _phase_list(p, q1, c, m, q2, tau, s):
+    """The 15 phase durations of the pulses (arrays or floats), the last one ``0``."""
     rp, r = p / s, m / s
     e = tau * r
-    z = np.zeros_like(p)
-    dur = [rp, q1, rp, c, r, q2, e, e, q2, r, c, rp, q1, rp, z]
-    return np.stack(dur, axis=-1)
+    return [rp, q1, rp, c, r, q2, e, e, q2, r, c, rp, q1, rp, 0.0 * p]
+
+
+def _pulse_phases(p, q1, c, m, q2, tau, s):
+    return np.stack(_phase_list(p, q1, c, m, q2, tau, s), axis=-1)
 
 
 _PULSE_SIGNS = np.array([1, 0, -1, 0, -1, 0, 1, -1, 0, 1, 0, 1, 0, -1, 0], dtype=float)
@@ -293,9 +420,13 @@ def _touch_velocity(dist, a_lim, j_lim, s, tau):
     ``-s u^2/2``, ``u = (tau - 1) m/s``, at ``h - u``, and crosses zero at ``h - 2u``,
     where the velocity peaks at ``v(h) + 2 s u^3/3``.
     """
-    pars = _pulses(dist, a_lim, j_lim, s, tau)
-    u = np.maximum(tau - 1.0, 0.0) * pars[3] / s
-    return _moments(*pars, tau, s)[1] + 2.0 * s * u**3 / 3.0
+    return _tail_velocity(_pulses(dist, a_lim, j_lim, s, tau), tau, s, ArrayOps)
+
+
+def _tail_velocity(pars, tau, s, ops):
+    """Peak velocity of the pulses ``pars`` of tail ``tau`` (:func:`_touch_velocity`)."""
+    u = ops.maximum(tau - 1.0, 0.0) * pars[3] / s
+    return _moments(*pars, tau, s)[1] + 2.0 * s * (u * u * u) / 3.0
 
 
 def _peak_velocity(durations, s):
@@ -329,6 +460,10 @@ def plan_snap_limited(
         Never slower than the box cascade of
         :func:`motion_laws.planning.plan_snap_cascade`, which is a candidate.
     """
+    scalars = plain_scalars(distance, (a_max, j_max, s_max), v_max)
+    if scalars is not None:  # one valid move as plain numbers: the same plan on floats
+        phases, snaps = scalar_phases(float(distance), *scalars[1:])
+        return SnapPlan(np.array(float(distance)), np.array(phases), np.array(snaps))
     distance = check_distance("distance", distance)
     a_max = check_limit("a_max", a_max)
     j_max = check_limit("j_max", j_max)
@@ -397,3 +532,66 @@ def plan_snap_limited(
         durations=durations.reshape((*shape, PHASES)),
         snap=snap.reshape((*shape, PHASES)),
     )
+
+
+def _phase_sum(durations: list[float]) -> float:
+    """``sum`` of the 15 phase durations in numpy's order (its pairwise summation of 8 to
+    128 terms: eight partial sums, combined in pairs, then the rest one by one), so that
+    the scalar path compares candidates as the batch path does."""
+    r = durations
+    total = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))
+    for x in r[8:]:
+        total += x
+    return total
+
+
+def scalar_phases(
+    distance: float, a_lim: float, j_lim: float, s: float, v_lim: float
+) -> tuple[list[float], list[float]]:
+    """Phase durations and snaps of :func:`plan_snap_limited` for one valid move as floats.
+
+    ``v_lim`` is ``inf`` for no velocity limit. The same candidates, closed forms and
+    choice as the batch path, on Python floats; its bisections are :func:`_root`,
+    which ends within a few units in the last place of the same roots. Both lists
+    have :data:`PHASES` entries, all zero for a zero distance.
+    """
+    dist = abs(distance)
+    if dist == 0.0:
+        return [0.0] * PHASES, [0.0] * PHASES
+    tol = 1 + 1e-12
+    ops = ScalarOps
+    # (a) no velocity limit: tail tau = 0, jerk at its trough at h
+    pars = _scalar_pulses(dist, a_lim, j_lim, s, 0.0)
+    dur_u = _phase_list(*pars, 0.0, s)
+    v_u = _moments(*pars, 0.0, s)[1]
+    t_u = _phase_sum(dur_u) if v_u <= v_lim * tol else math.inf
+    # (b) touching v_max with the tail tau of peak velocity v_max (see the batch path)
+    t_b, dur_b = math.inf, dur_u
+    if t_u == math.inf and v_lim < math.inf:
+        g_hi = v_lim - _tail_velocity(_scalar_pulses(dist, a_lim, j_lim, s, TAU_MAX), TAU_MAX,
+                                      s, ops)
+        if g_hi >= 0:
+            def g(tau: float) -> float:
+                return v_lim - _tail_velocity(_scalar_pulses(dist, a_lim, j_lim, s, tau), tau,
+                                              s, ops)
+
+            _, tau = _root(g, 0.0, TAU_MAX, v_lim - (v_u + 0.0), g_hi)
+            dur_b = _phase_list(*_scalar_pulses(dist, a_lim, j_lim, s, tau), tau, s)
+            snaps = [sign * s for sign in _PULSE_SIGNS.tolist()]
+            if _scalar_peak_velocity(dur_b, snaps) <= v_lim * tol:
+                t_b = _phase_sum(dur_b)
+    # (c) box cascade with cruise
+    widths = scalar_cascade_widths(dist, a_lim, j_lim, s, v_lim if v_lim < math.inf else 1e300)
+    lengths = [widths[0] - (widths[1] + widths[2] + widths[3]),
+               widths[1] - (widths[2] + widths[3]), widths[2] - widths[3], widths[3]]
+    structure = cascade_structure(4)
+    dur_c = [max(lengths[row[0]], 0.0) for row in structure]
+    t_c = _phase_sum(dur_c)
+    if t_u <= min(t_b, t_c):
+        durations, signs = dur_u, _PULSE_SIGNS.tolist()
+    elif t_b <= t_c:
+        durations, signs = dur_b, _PULSE_SIGNS.tolist()
+    else:
+        durations, signs = dur_c, [float(row[1]) for row in structure]
+    snap = math.copysign(s, distance)
+    return durations, [sign * snap + 0.0 for sign in signs]

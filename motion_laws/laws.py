@@ -30,7 +30,8 @@ from dataclasses import dataclass, field
 
 import pandas as pd
 
-from ._cascade import CascadePlan, cascade_structure, plain_scalars
+from ._cascade import CascadePlan, ScalarOps, cascade_structure, plain_scalars
+from ._snap_optimal import phase_states, scalar_phases
 from ._validation import (
     ParameterError,
     check_choice,
@@ -40,7 +41,14 @@ from ._validation import (
     check_optional_limit,
     check_real,
 )
-from .law import IntegrationProgram, Law, Segment, ValueRef, check_law, integration_program
+from .law import (
+    IntegrationProgram,
+    Law,
+    PieceRef,
+    ValueRef,
+    check_law,
+    integration_program,
+)
 from .planning import (
     SnapPlan,
     bang_bang_widths,
@@ -182,17 +190,48 @@ def law_from_snap_plan(name: str, plan: SnapPlan, limits: Mapping[str, float]) -
             f"law_from_snap_plan takes the plan of a single move, got distance of shape "
             f"{plan.distance.shape}"
         )
-    distance = float(plan.distance)
+    return _snap_law(name, float(plan.distance), plan.durations.tolist(), plan.snap.tolist(),
+                     limits)
+
+
+def _snap_law(
+    name: str, distance: float, durations: list[float], snaps: list[float],
+    limits: Mapping[str, float],
+) -> Law:
+    """:func:`law_from_snap_plan` on the plan's numbers: the phases of positive duration,
+    each zero-snap phase starting from the exact jerk and acceleration of
+    :meth:`SnapPlan.states <motion_laws.planning.SnapPlan.states>`."""
     if distance == 0.0:
         return Law.from_segments(name, [], top=4, distance=0.0, limits=limits)
-    j, a, _, _ = plan.states()
-    segments = []
-    for k, (h, u) in enumerate(zip(plan.durations.tolist(), plan.snap.tolist(), strict=True)):
-        if h <= 0:
+    values: list[float] = []
+    kept = flat = 0
+    for k, (state, h, u) in enumerate(
+        zip(phase_states(durations, snaps, 0.0, ScalarOps, full=False), durations, snaps,
+            strict=False)
+    ):
+        values += (u, state[0], state[1])  # the snap, the jerk and acceleration at the start
+        if h > 0:
+            kept |= 1 << k
+        if u == 0:
+            flat |= 1 << k
+    program = _snap_program(len(durations), kept, flat)
+    return program.build(name, durations, values, distance=distance, limits=limits)
+
+
+@functools.cache
+def _snap_program(phases: int, kept: int, flat: int) -> IntegrationProgram:
+    """The integration of snap phases: phase ``k`` kept where bit ``k`` of ``kept`` is set,
+    of zero snap from its exact jerk and acceleration where bit ``k`` of ``flat`` is, else
+    of its snap; the values are ``(snap, jerk, acceleration)`` phase by phase."""
+    pieces: list[PieceRef] = []
+    for k in range(phases):
+        if not kept >> k & 1:
             continue
-        start = {3: float(j[k]), 2: float(a[k])} if u == 0 else None
-        segments.append(Segment(h, (u,), start=start))
-    return Law.from_segments(name, segments, top=4, distance=distance, limits=limits)
+        if flat >> k & 1:
+            pieces.append((k, (None,), ((3, (3 * k + 1, False)), (2, (3 * k + 2, False)))))
+        else:
+            pieces.append((k, ((3 * k, False),), ()))
+    return integration_program(4, pieces)
 
 
 def _single_move(**values: object) -> None:
@@ -302,6 +341,12 @@ def snap_limited(
     phase, and otherwise a profile whose jerk does not return to zero where the
     acceleration changes sign.
     """
+    scalars = plain_scalars(distance, (a_max, j_max, s_max), v_max)
+    if scalars is not None:  # one valid move as plain numbers: no plan arrays
+        _, a, j, s, v_lim = scalars
+        phases, snaps = scalar_phases(float(distance), a, j, s, v_lim)
+        return _snap_law("snap_limited", float(distance), phases, snaps,
+                         {"a_max": a, "j_max": j, "s_max": s, "v_max": v_lim})
     _single_move(distance=distance, a_max=a_max, j_max=j_max, s_max=s_max, v_max=v_max)
     plan = plan_snap_limited(distance, a_max=a_max, j_max=j_max, s_max=s_max, v_max=v_max)
     limits = _limits(a_max=a_max, j_max=j_max, s_max=s_max, v_max=v_max)

@@ -16,11 +16,9 @@ thousands of moves are planned in one call.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from ._cascade import TINY, CascadePlan, broadcast, plain_scalars
+from ._cascade import TINY, ArrayOps, CascadePlan, ScalarOps, broadcast, plain_scalars
 from ._snap import plan_snap_cascade
 from ._snap_optimal import SnapPlan, plan_snap_limited
 from ._validation import check_distance, check_limit, check_optional_limit
@@ -35,39 +33,16 @@ __all__ = [
 ]
 
 
-# The closed forms below are written once, over a small set of operations, and run
-# either on numpy arrays (any batch) or, for a single move given as plain numbers, on
-# Python floats: the same formula without the cost of numpy on 0-d arrays. Every
-# operation is correctly rounded or the same numpy function on both paths (``np.cbrt``
-# is not libm's ``cbrt``), so a scalar call and the same move inside a batch agree to
-# the last bit.
-class _ArrayOps:
-    where = staticmethod(np.where)
-    minimum = staticmethod(np.minimum)
-    maximum = staticmethod(np.maximum)
-    sqrt = staticmethod(np.sqrt)
-    cbrt = staticmethod(np.cbrt)
-
-
-class _ScalarOps:
-    @staticmethod
-    def where(condition: bool, x: float, y: float) -> float:
-        return x if condition else y
-
-    minimum = staticmethod(min)
-    maximum = staticmethod(max)
-    sqrt = staticmethod(math.sqrt)
-
-    @staticmethod
-    def cbrt(x: float) -> float:
-        return float(np.cbrt(x))
+# The closed forms below are written once over the operations of
+# :class:`~motion_laws._cascade.ArrayOps` (any batch) and
+# :class:`~motion_laws._cascade.ScalarOps` (one move given as plain numbers).
 
 
 def _scalar_plan(distance: float, widths: list[float]) -> CascadePlan:
     return CascadePlan(distance=np.array(float(distance)), widths=np.array(widths))
 
 
-def _bang_bang_widths(dist, a, v_lim, ops):  # arrays with _ArrayOps, floats with _ScalarOps
+def _bang_bang_widths(dist, a, v_lim, ops):  # arrays with ArrayOps, floats with ScalarOps
     """Widths ``(D/v, v/a)`` of the time-optimal trapezoid (``dist = |D|``)."""
     v = ops.minimum(v_lim, ops.sqrt(a * dist))
     w1 = dist / ops.maximum(v, TINY)
@@ -75,7 +50,7 @@ def _bang_bang_widths(dist, a, v_lim, ops):  # arrays with _ArrayOps, floats wit
     return [w1, w2]
 
 
-def _jerk_widths(dist, a, j, v_lim, ops):  # arrays with _ArrayOps, floats with _ScalarOps
+def _jerk_widths(dist, a, j, v_lim, ops):  # arrays with ArrayOps, floats with ScalarOps
     """Widths ``(D/v, v/a, a/j)`` of the time-optimal double S (``dist = |D|``)."""
     t_j = a / j
     v_a = ops.minimum(v_lim, 2.0 * dist / (t_j + ops.sqrt(t_j * t_j + 4.0 * dist / a)))
@@ -94,7 +69,7 @@ def bang_bang_widths(dist: float, a: float, v_lim: float) -> list[float]:
     ``[|D|, a_max, v_lim]`` as :func:`~motion_laws._cascade.plain_scalars` returns them;
     all zero for a zero distance. The same operations as the planner's scalar path.
     """
-    return _bang_bang_widths(dist, a, v_lim, _ScalarOps) if dist > 0 else [0.0, 0.0]
+    return _bang_bang_widths(dist, a, v_lim, ScalarOps) if dist > 0 else [0.0, 0.0]
 
 
 def jerk_widths(dist: float, a: float, j: float, v_lim: float) -> list[float]:
@@ -104,7 +79,7 @@ def jerk_widths(dist: float, a: float, j: float, v_lim: float) -> list[float]:
     returns them; all zero for a zero distance. The same operations as the planner's
     scalar path.
     """
-    return _jerk_widths(dist, a, j, v_lim, _ScalarOps) if dist > 0 else [0.0, 0.0, 0.0]
+    return _jerk_widths(dist, a, j, v_lim, ScalarOps) if dist > 0 else [0.0, 0.0, 0.0]
 
 
 def plan_bang_bang_acceleration(
@@ -143,7 +118,7 @@ def plan_bang_bang_acceleration(
         v_max=check_optional_limit("v_max", v_max),
     )
     with np.errstate(invalid="ignore", divide="ignore"):
-        widths = _bang_bang_widths(np.abs(d), a_arr, v_arr, _ArrayOps)
+        widths = _bang_bang_widths(np.abs(d), a_arr, v_arr, ArrayOps)
     return CascadePlan(distance=d, widths=np.stack(widths, axis=-1))
 
 
@@ -190,5 +165,5 @@ def plan_jerk_limited(
         v_max=check_optional_limit("v_max", v_max),
     )
     with np.errstate(invalid="ignore", divide="ignore"):
-        widths = _jerk_widths(np.abs(d), a_arr, j_arr, v_arr, _ArrayOps)
+        widths = _jerk_widths(np.abs(d), a_arr, j_arr, v_arr, ArrayOps)
     return CascadePlan(distance=d, widths=np.stack(widths, axis=-1))
