@@ -222,18 +222,24 @@ def _integrate(
 ValueRef = tuple[int, bool] | None
 #: One piece of an integration program: the index of its duration in the call's
 #: ``durations`` (``None`` for a piece of zero duration, dropped but for its start
-#: values), its top derivative's coefficients (ascending powers of the local time) and
-#: its exact start values ``(order, value)``.
-PieceRef = tuple[int | None, tuple[ValueRef, ...], tuple[tuple[int, ValueRef], ...]]
+#: values), its top derivative's coefficients (ascending powers of the local time), its
+#: exact start values ``(order, value)`` and its harmonic term ``(W, hc, hs)`` or ``None``.
+PieceRef = tuple[
+    int | None,
+    tuple[ValueRef, ...],
+    tuple[tuple[int, ValueRef], ...],
+    tuple[ValueRef, ValueRef, ValueRef] | None,
+]
 
 
-def _program_source(top: int, pieces: Sequence[PieceRef]) -> tuple[str, int, int]:
+def _program_source(top: int, pieces: Sequence[PieceRef]) -> tuple[str, int, int, bool]:
     """Straight-line source of :func:`_integrate` for one structure of pieces.
 
     Returns the source of ``program(H, V) -> [breaks..., kept durations...,
     coefficients..., end]`` (the breakpoints of :func:`_breaks`, the coefficients in
-    the layout of :attr:`Law.coeffs`, row by row), the number of
-    kept segments and the number of coefficient rows. Every operation of
+    the layout of :attr:`Law.coeffs`, row by row, then the harmonic rows ``W, hc, hs``
+    if any piece has a harmonic term), the number of kept segments, the number of
+    coefficient rows and whether there are harmonic rows. Every operation of
     :func:`_integrate` is written out in the same order on the same operands, except
     the exact ones (a product by 1.0, a quotient by 1.0, a sum with or a product of a
     known zero): the result is the same to the last bit but for the sign of a zero.
@@ -262,7 +268,8 @@ def _program_source(top: int, pieces: Sequence[PieceRef]) -> tuple[str, int, int
     state: list[str | None] = [None] * top
     durations: list[str] = []
     positions: list[list[str | None]] = []
-    for duration, poly, start in pieces:
+    position_harmonics: list[tuple[str, str, str] | None] = []
+    for duration, poly, start, harmonic in pieces:
         for order, ref in start:
             state[order] = value(ref)
         if duration is None:
@@ -275,6 +282,17 @@ def _program_source(top: int, pieces: Sequence[PieceRef]) -> tuple[str, int, int
         for c, ratio in zip(poly, ratios, strict=False):
             term = scaled(value(c), ratio)
             q.append(None if term is None else emit(term))
+        pharm = None
+        if harmonic is not None:
+            w, hc, hs = (value(ref) or "0.0" for ref in harmonic)
+            iw = emit(f"1j * {w}")
+            z = emit(f"complex({hc}, -{hs}) / {iw}**{top}")
+            for k in range(top):
+                correction = f"({z} * {iw}**{k}).real"
+                if _FACTORIAL[k] != 1.0:
+                    correction += f" / {_FACTORIAL[k]!r}"
+                q[k] = emit(f"-{correction}" if q[k] is None else f"{q[k]} - {correction}")
+            pharm = (w, emit(f"{z}.real"), emit(f"-{z}.imag"))
         n = len(q)
         end: list[str | None] = []
         for k in range(top):
@@ -288,9 +306,14 @@ def _program_source(top: int, pieces: Sequence[PieceRef]) -> tuple[str, int, int
             if expression is not None and not expression.isidentifier():
                 expression = emit(expression)
             end.append(expression)
+        if pharm is not None:
+            rot = emit(f"cmath.exp({iw} * {h})")
+            end = [emit(f"{value or '0.0'} + ({z} * {iw}**{k} * {rot}).real")
+                   for k, value in enumerate(end)]
         state = end
         durations.append(h)
         positions.append(q)
+        position_harmonics.append(pharm)
     degree = max(map(len, positions), default=0)
     coefficients: list[str] = [
         q[power] or "0.0" if power < len(q) else "0.0"
@@ -304,9 +327,18 @@ def _program_source(top: int, pieces: Sequence[PieceRef]) -> tuple[str, int, int
         lines.append(f"    if b{len(breaks)} - {breaks[-1]} > {h}:")
         lines.append(f"        b{len(breaks)} = _round_down({breaks[-1]}, b{len(breaks)}, {h})")
         breaks.append(f"b{len(breaks)}")
+    harmonic_rows: list[str] = []
+    has_harmonic = position_harmonics.count(None) < len(position_harmonics)
+    if has_harmonic:
+        harmonic_rows = [
+            "0.0" if terms is None else terms[row]
+            for row in range(3)
+            for terms in position_harmonics
+        ]
     last = state[0] if top and state[0] is not None else "0.0"
-    lines.append(f"    return [{', '.join([*breaks, *durations, *coefficients, last])}]")
-    return "\n".join(lines), len(positions), degree
+    values = [*breaks, *durations, *coefficients, *harmonic_rows, last]
+    lines.append(f"    return [{', '.join(values)}]")
+    return "\n".join(lines), len(positions), degree, has_harmonic
 
 
 def _round_down(start: float, end: float, h: float) -> float:
@@ -339,6 +371,7 @@ class IntegrationProgram:
     _function: Callable[[Sequence[float], Sequence[float]], list[float]] = field(repr=False)
     _segments: int = field(repr=False)
     _rows: int = field(repr=False)
+    _harmonic: bool = field(repr=False)
 
     def build(
         self,
@@ -377,13 +410,17 @@ class IntegrationProgram:
             )
         if not math.isclose(end, distance, rel_tol=1e-9, abs_tol=1e-300):
             raise AssertionError(f"{name}: integrated end {end!r} != distance {distance!r}")
-        buffer = np.array(out)
+        buffer = np.fromiter(out, float, len(out))
         buffer.setflags(write=False)  # and so every view of it
+        end_coeffs = 2 * m + 1 + self._rows * m
+        harmonic = None
+        if self._harmonic:
+            harmonic = buffer[end_coeffs : end_coeffs + 3 * m].reshape(3, m)
         law = object.__new__(Law)
         law.__dict__.update(
             name=name, breaks=buffer[: m + 1],
-            coeffs=buffer[2 * m + 1 : -1].reshape(self._rows, m), distance=float(distance),
-            limits=MappingProxyType(dict(limits)), harmonic=None,
+            coeffs=buffer[2 * m + 1 : end_coeffs].reshape(self._rows, m),
+            distance=float(distance), limits=MappingProxyType(dict(limits)), harmonic=harmonic,
             durations=buffer[m + 1 : 2 * m + 1],
         )
         return law
@@ -396,12 +433,14 @@ def integration_program(top: int, pieces: Sequence[PieceRef]) -> IntegrationProg
     ----------
     top : int
         Order of the derivative the pieces give (1..4 for the laws; any box cascade).
-    pieces : sequence of (int or None, tuple, tuple)
+    pieces : sequence of (int or None, tuple, tuple, tuple or None)
         Per piece: the index of its duration in ``durations`` (``None`` for a piece
         of zero duration, whose start values still apply), the coefficients of its
-        top derivative in ascending powers, and its start values as
-        ``(order, coefficient)`` pairs. A coefficient is ``None`` (exactly zero) or
-        ``(index, negate)``: ``values[index]`` of the call, negated if ``negate``.
+        top derivative in ascending powers, its start values as
+        ``(order, coefficient)`` pairs and its harmonic term ``(W, hc, hs)`` of the
+        top derivative (``None`` for none). A coefficient is
+        ``None`` (exactly zero) or ``(index, negate)``: ``values[index]`` of the
+        call, negated if ``negate``.
 
     Returns
     -------
@@ -412,14 +451,15 @@ def integration_program(top: int, pieces: Sequence[PieceRef]) -> IntegrationProg
     """
     top = check_integer("top", top, minimum=1, maximum=len(_INTEGRATION_FACTORS) - 1)
     pieces = tuple(
-        (duration, tuple(poly), tuple(start)) for duration, poly, start in pieces
+        (duration, tuple(poly), tuple(start), harmonic)
+        for duration, poly, start, harmonic in pieces
     )
-    source, segments, rows = _program_source(top, pieces)
-    namespace: dict[str, object] = {"_round_down": _round_down}
+    source, segments, rows, harmonic = _program_source(top, pieces)
+    namespace: dict[str, object] = {"_round_down": _round_down, "cmath": cmath}
     exec(source, namespace)  # built from numbers and indices only
     function = cast(Callable[[Sequence[float], Sequence[float]], list[float]],
                     namespace["program"])
-    return IntegrationProgram(top, pieces, function, segments, rows)
+    return IntegrationProgram(top, pieces, function, segments, rows, harmonic)
 
 
 def _harmonic_terms(

@@ -25,7 +25,7 @@ from __future__ import annotations
 import functools
 import math
 import sys
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import pandas as pd
@@ -178,7 +178,7 @@ def _cascade_program(n: int, kept: int) -> IntegrationProgram:
         if order:
             start = ((order, (order - 1, order_sign < 0)),
                      *((k, None) for k in range(order + 1, n)))
-        pieces.append((i if kept >> i & 1 else None, poly, start))
+        pieces.append((i if kept >> i & 1 else None, poly, start, None))
     return integration_program(n, pieces)
 
 
@@ -228,9 +228,9 @@ def _snap_program(phases: int, kept: int, flat: int) -> IntegrationProgram:
         if not kept >> k & 1:
             continue
         if flat >> k & 1:
-            pieces.append((k, (None,), ((3, (3 * k + 1, False)), (2, (3 * k + 2, False)))))
+            pieces.append((k, (None,), ((3, (3 * k + 1, False)), (2, (3 * k + 2, False))), None))
         else:
-            pieces.append((k, ((3 * k, False),), ()))
+            pieces.append((k, ((3 * k, False),), (), None))
     return integration_program(4, pieces)
 
 
@@ -474,29 +474,50 @@ def _smooth_law(name: str, distance: float, a_max: float, v_max: float | None) -
     scale = sign * dist / period**2
     inv = 1.0 / period
     durations: list[float] = []
-    polys: list[Sequence[float]] = []
-    harmonics: list[tuple[float, float, float] | None] = []
+    values: list[float] = []
     for half, then_cruise in zip(shape.halves, (cruise > 0.0, False), strict=True):
         for length, poly, harmonic in half:
             durations.append(length * period)
             # poly(lo + u/T): the local coefficient of u^k is scale c_k / T^k
             factor = scale
-            local = []
             for c in poly:
-                local.append(factor * c)
+                values.append(factor * c)
                 factor *= inv
-            polys.append(local)
             if harmonic is not None:
-                harmonic = (harmonic[0] / period, scale * harmonic[1], scale * harmonic[2])
-            harmonics.append(harmonic)
+                values += (harmonic[0] / period, scale * harmonic[1], scale * harmonic[2])
         if then_cruise:
             durations.append(cruise)
-            polys.append((0.0,))
-            harmonics.append(None)
-    return Law.from_pieces(
-        name, 2, durations, polys, harmonics, [None] * len(durations),
-        distance=distance, limits=limits,
-    )
+    kept = sum(1 << k for k, h in enumerate(durations) if h > 0.0)
+    program = _smooth_program(name, cruise > 0.0, kept)
+    return program.build(name, durations, values, distance=distance, limits=limits)
+
+
+@functools.cache
+def _smooth_program(name: str, cruise: bool, kept: int) -> IntegrationProgram:
+    """The integration of a smooth law's acceleration pieces (with a cruise between its
+    halves if ``cruise``), piece ``k`` kept where bit ``k`` of ``kept`` is set. The values
+    are, piece by piece, the local coefficients and the harmonic term ``(W, hc, hs)``
+    of :func:`_smooth_law`; the durations, the pieces' and the cruise's."""
+    pieces: list[PieceRef] = []
+    index = 0
+
+    def ref(shape_value: float) -> ValueRef:
+        nonlocal index
+        index += 1
+        return None if shape_value == 0.0 else (index - 1, False)
+
+    for half, then_cruise in zip(_SHAPES[name].halves, (cruise, False), strict=True):
+        for _, poly, harmonic in half:
+            k = len(pieces)
+            polyref = tuple(ref(c) for c in poly)
+            harmonicref = None
+            if harmonic is not None:
+                harmonicref = (ref(harmonic[0]), ref(harmonic[1]), ref(harmonic[2]))
+            pieces.append((k if kept >> k & 1 else None, polyref, (), harmonicref))
+        if then_cruise:
+            k = len(pieces)
+            pieces.append((k if kept >> k & 1 else None, (None,), (), None))
+    return integration_program(2, pieces)
 
 
 def _smooth_generator(name: str, equation: str, formula: str) -> Callable[..., Law]:
@@ -585,10 +606,10 @@ class LawSpec:
         ``limits`` may hold more limits than the law uses (a common pool for every
         law); a required limit that is missing raises ``ValueError``.
         """
-        missing = [k for k in self.limits if limits.get(k) is None]
-        if missing:
+        kwargs = {k: limits.get(k) for k in self.limits}
+        if None in kwargs.values():
+            missing = [k for k, v in kwargs.items() if v is None]
             raise ValueError(f"law {self.name!r} needs the limits {', '.join(missing)}")
-        kwargs = {k: limits[k] for k in self.limits}
         return self.function(distance, v_max=limits.get("v_max"), **kwargs)
 
 

@@ -26,6 +26,7 @@ from motion_laws import (
 )
 from motion_laws._cascade import cascade_structure
 from motion_laws.law import Segment, _integrate, integration_program
+from motion_laws.laws import _SHAPES
 
 TIE = 8 * np.finfo(float).eps
 
@@ -71,9 +72,9 @@ def assert_same_law(law: Law, reference: Law) -> None:
     assert law.name == reference.name
     assert law.distance == reference.distance
     assert dict(law.limits) == dict(reference.limits)
-    assert law.harmonic is None
-    assert reference.harmonic is None
-    for field in ("breaks", "durations", "coeffs"):
+    assert (law.harmonic is None) == (reference.harmonic is None)
+    fields = ["breaks", "durations", "coeffs"] + ([] if law.harmonic is None else ["harmonic"])
+    for field in fields:
         ours, theirs = getattr(law, field), getattr(reference, field)
         assert ours.shape == theirs.shape, field
         np.testing.assert_array_equal(ours, theirs, err_msg=field)
@@ -181,7 +182,7 @@ def random_structure(rng: np.random.Generator, top: int):
     return durations, polys, starts
 
 
-def as_program(top, durations, polys, starts):
+def as_program(top, durations, polys, starts, harmonics=None):
     """The structure and the numbers of pieces, as ``integration_program`` takes them."""
     values: list[float] = []
 
@@ -192,13 +193,15 @@ def as_program(top, durations, polys, starts):
         return (len(values) - 1, x < 0)
 
     pieces, kept = [], []
-    for h, poly, start in zip(durations, polys, starts, strict=True):
+    harmonics = harmonics or [None] * len(durations)
+    for h, poly, start, harmonic in zip(durations, polys, starts, harmonics, strict=True):
         index = None
         if h > 0.0:
             index = len(kept)
             kept.append(h)
         pieces.append((index, tuple(ref(c) for c in poly),
-                       tuple((k, ref(v)) for k, v in (start or {}).items())))
+                       tuple((k, ref(v)) for k, v in (start or {}).items()),
+                       None if harmonic is None else tuple(ref(x) for x in harmonic)))
     return integration_program(top, pieces), kept, values
 
 
@@ -219,7 +222,7 @@ def test_integration_program_equals_from_pieces(top, rng):
 
 
 def test_integration_program_checks_the_end():
-    program = integration_program(1, [(0, ((0, False),), ())])
+    program = integration_program(1, [(0, ((0, False),), (), None)])
     assert program.build("p", [2.0], [3.0], distance=6.0, limits={}).duration == 2.0
     with pytest.raises(AssertionError, match=r"p: integrated end 6\.0 != distance 5\.0"):
         program.build("p", [2.0], [3.0], distance=5.0, limits={})
@@ -232,7 +235,81 @@ def test_segments_and_programs_agree_on_a_long_cruise():
                 Segment(3e-7, (speeds[2],))]
     end = 1e-6 + 3.6 + 2.1e-7
     reference = Law.from_segments("c", segments, top=1, distance=end, limits={})
-    program = integration_program(1, [(k, ((k, False),), ()) for k in range(3)])
+    program = integration_program(1, [(k, ((k, False),), (), None) for k in range(3)])
     law = program.build("c", [1e-6, 3600.0, 3e-7], speeds, distance=end, limits={})
     assert_same_law(law, reference)
     assert np.all(np.diff(law.breaks) <= law.durations)
+
+
+# --------------------------------------------------------------- the smooth laws
+SMOOTH = [name for name, spec in ml.LAWS.items() if spec.family != "bang-bang"]
+
+
+def reference_smooth_law(name: str, distance: float, a_max: float, v_max: float | None) -> Law:
+    """The pieces ``_smooth_law`` gave ``Law.from_pieces`` before (the reference)."""
+    shape = _SHAPES[name]
+    dist = abs(distance)
+    v_lim = math.inf if v_max is None else v_max
+    period = math.sqrt(shape.a_peak * dist / a_max)
+    cruise = 0.0
+    if shape.v_peak * dist / period > v_lim:
+        period = v_lim * shape.a_peak / (shape.v_peak * a_max)
+        shape_distance = v_lim * period / shape.v_peak
+        cruise = (dist - shape_distance) / v_lim
+        dist = shape_distance
+    scale = math.copysign(1.0, distance) * dist / period**2
+    durations, polys, harmonics = [], [], []
+    for half, then_cruise in zip(shape.halves, (cruise > 0.0, False), strict=True):
+        for length, poly, harmonic in half:
+            durations.append(length * period)
+            factor, local = scale, []
+            for c in poly:
+                local.append(factor * c)
+                factor *= 1.0 / period
+            polys.append(local)
+            if harmonic is not None:
+                harmonic = (harmonic[0] / period, scale * harmonic[1], scale * harmonic[2])
+            harmonics.append(harmonic)
+        if then_cruise:
+            durations.append(cruise)
+            polys.append((0.0,))
+            harmonics.append(None)
+    return Law.from_pieces(name, 2, durations, polys, harmonics, [None] * len(durations),
+                           distance=distance, limits={"a_max": a_max, "v_max": v_lim})
+
+
+@pytest.mark.parametrize("name", SMOOTH)
+def test_smooth_laws_equal_the_general_integration(name, rng):
+    moves = random_moves(rng, 200) + [
+        {"distance": d, "a_max": 20.0, "v_max": v}
+        for d in (1e-6, 0.2, -0.2, 5e3) for v in (None, 100 / 60, 1e-3)
+    ]
+    for move in moves:
+        law = ml.LAWS[name].function(move["distance"], a_max=move["a_max"], v_max=move["v_max"])
+        reference = reference_smooth_law(name, move["distance"], move["a_max"], move["v_max"])
+        assert_same_law(law, reference)
+
+
+def random_harmonic_pieces(rng: np.random.Generator, top: int):
+    durations, polys, starts = random_structure(rng, top)
+    harmonics = [
+        None if rng.random() < 0.4 else (float(10.0 ** rng.uniform(-2, 3)), float(rng.normal()),
+                                          0.0 if rng.random() < 0.2 else float(rng.normal()))
+        for _ in durations
+    ]
+    return durations, polys, starts, harmonics
+
+
+@pytest.mark.parametrize("top", [1, 2, 3, 4])
+def test_integration_program_with_harmonic_terms_equals_from_pieces(top, rng):
+    for _ in range(60):
+        durations, polys, starts, harmonics = random_harmonic_pieces(rng, top)
+        end = _integrate(top, durations, polys, harmonics, starts)[3]
+        reference = Law.from_pieces("h", top, durations, polys, harmonics, starts,
+                                    distance=end, limits={})
+        program, kept, values = as_program(top, durations, polys, starts, harmonics)
+        law = program.build("h", kept, values, distance=end, limits={})
+        if reference.n_segments == 0:
+            assert law.n_segments == 0
+            continue
+        assert_same_law(law, reference)
