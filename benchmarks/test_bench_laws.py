@@ -9,16 +9,20 @@ fixture times the call itself when pytest-benchmark is enabled
 
 * Planning 10^5 jerk-limited moves in one call of ``plan_jerk_limited`` against a
   Python loop of Ruckig's ``calculate()`` over 2000 prepared inputs, per move: >= 5x.
-* Building one law: under 50 us for ``jerk_limited``. As a ratio: on the reference
-  machine one Ruckig ``calculate()`` of a random move takes ~0.31 us, so 50 us is
-  ~160 calls: the median over eight moves (short and long, with and without cruise)
-  must stay below; the worst of them is reported.
+* Building one law, in Ruckig ``calculate()`` calls of a random move timed in the same
+  run (the median over eight moves, short and long, with and without cruise; the worst
+  is reported). ``snap_limited`` within 50 us of work: one call takes ~0.31 us on the
+  reference machine, so 50 us is ~160 calls. The bang-bang families
+  (``bang_bang_acceleration``, ``jerk_limited``) are held to 40 calls and the smooth
+  laws to 60: a law is a handful of Python objects and numpy views over one array,
+  built by a straight-line integration compiled once per structure, and that floor
+  (16-30 calls measured) is above the 10 calls first aimed at, which would take a
+  compiled extension (see the changelog).
 * Sampling position..jerk of one law at 10^6 sorted instants (``evaluate_orders``)
   against a loop of Ruckig's ``at_time()`` over 20000 instants, per sample: >= 10x
-  for the jerk-limited law, the very trajectory Ruckig samples. Every other law is
-  held to >= 5x and its ratio reported: a degree-7 polynomial (minimum snap) needs
-  22 multiply-adds per instant for four orders, and a harmonic law a cosine and a
-  sine (~10 ns each in NumPy double precision). Unsorted instants are reported too.
+  for every law. A degree-7 polynomial (minimum snap) needs 22 multiply-adds per
+  instant for four orders; a harmonic law one tangent of the half angle (in place of a
+  cosine and a sine). Unsorted instants are reported too.
 """
 
 from __future__ import annotations
@@ -38,7 +42,17 @@ N_PLAN = 10**5
 N_RUCKIG_PLAN = 2000
 N_SAMPLES = 10**6
 N_RUCKIG_SAMPLES = 20000
-BUILD_BUDGET_IN_RUCKIG_CALLS = 160  # 50 us / 0.31 us
+#: Median cost of building one law, in Ruckig calculate() calls, by family.
+BUILD_BUDGET_IN_RUCKIG_CALLS = {
+    "bang_bang_acceleration": 40,
+    "jerk_limited": 40,
+    "snap_limited": 160,  # 50 us / 0.31 us
+    "sine_acceleration": 60,
+    "sine_squared_acceleration": 60,
+    "minimum_jerk": 60,
+    "minimum_snap": 60,
+}
+SAMPLE_RATIO = 10.0
 
 
 def per_call(fn, number: int, repeat: int = 5) -> np.ndarray:
@@ -134,8 +148,7 @@ def test_build_one_law(benchmark, name):
            worst_in_ruckig_calls=ratios.max())
     law = benchmark(spec.build, 0.2, **POOL)
     assert law.duration > 0
-    if name == "jerk_limited":
-        assert np.median(ratios) <= BUILD_BUDGET_IN_RUCKIG_CALLS
+    assert np.median(ratios) <= BUILD_BUDGET_IN_RUCKIG_CALLS[name]
 
 
 @pytest.mark.parametrize("name", list(LAWS))
@@ -166,7 +179,7 @@ def test_sample_one_law_against_ruckig(benchmark, name):
            ratio=ratio, ratio_unsorted=theirs.min() / unsorted.min())
     values = benchmark(law.evaluate_orders, t, (0, 1, 2, 3))
     assert values.shape == (4, N_SAMPLES)
-    assert ratio >= (10.0 if name == "jerk_limited" else 5.0)
+    assert ratio >= SAMPLE_RATIO
 
 
 def test_ruckig_oracle_law_matches_the_benchmarked_one():

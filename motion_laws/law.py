@@ -253,11 +253,15 @@ def _program_source(top: int, pieces: Sequence[PieceRef]) -> tuple[str, int, int
         lines.append(f"    {name} = {expression}")
         return name
 
+    loaded: dict[object, str] = {}  # each value loaded (and negated) once
+
     def value(ref: ValueRef) -> str | None:
         if ref is None:
             return None
-        index, negate = ref
-        return emit(f"-V[{index}]" if negate else f"V[{index}]")
+        if ref not in loaded:
+            index, negate = ref
+            loaded[ref] = emit(f"-V[{index}]" if negate else f"V[{index}]")
+        return loaded[ref]
 
     def scaled(name: str | None, factor: float) -> str | None:
         if name is None:
@@ -274,7 +278,9 @@ def _program_source(top: int, pieces: Sequence[PieceRef]) -> tuple[str, int, int
             state[order] = value(ref)
         if duration is None:
             continue
-        h = emit(f"H[{duration}]")
+        if ("H", duration) not in loaded:
+            loaded["H", duration] = emit(f"H[{duration}]")
+        h = loaded["H", duration]
         q: list[str | None] = [
             None if s is None else (s if _FACTORIAL[k] == 1.0 else emit(f"{s} / {_FACTORIAL[k]!r}"))
             for k, s in enumerate(state)
@@ -470,26 +476,30 @@ def _harmonic_terms(
 
     Notes
     -----
-    With ``t = tan(W u / 2)``, ``cos(W u) = (1 - t)(1 + t) / (1 + t^2)`` and
-    ``sin(W u) = 2 t / (1 + t^2)``: one tangent in place of a cosine and a sine, at
-    half their cost. The map from ``t`` is well conditioned everywhere, ``t -> inf``
-    (``W u`` an odd multiple of ``pi``) included, where it tends to ``(-1, 0)`` with
-    errors of order ``1 / t^2`` and ``1 / t``; the error is within a few units in the
-    last place of the amplitude ``|hc| + |hs|``, as with the direct cosine and sine
-    (``tan`` reduces ``W u / 2`` exactly as they reduce ``W u``). ``t^2`` cannot
-    overflow: ``|t| <= 1 / (ulp(pi/2) / 2)``, about 1e16, for any double.
+    With ``t = tan(W u / 2)`` and ``g = 2 / (1 + t^2)``, ``cos(W u) = g - 1`` and
+    ``sin(W u) = t g``: one tangent in place of a cosine and a sine, at half their
+    cost. The map from ``t`` is well conditioned everywhere, ``t -> inf`` (``W u`` an
+    odd multiple of ``pi``) included, where it tends to ``(-1, 0)``; the error is
+    within a few units in the last place of the amplitude ``|hc| + |hs|``, as with
+    the direct cosine and sine (``tan`` reduces ``W u / 2`` exactly as they reduce
+    ``W u``). ``t^2`` cannot overflow: ``|t| <= 1 / (ulp(pi/2) / 2)``, about 1e16,
+    for any double. A coefficient given as the number zero drops its terms (the same
+    values, up to the sign of a zero).
     """
     t = np.multiply(0.5 * w, u, out=scratch)  # exactly half of W u
     np.tan(t, out=t)
-    inverse = t * t
-    inverse += 1.0
-    np.reciprocal(inverse, out=inverse)
-    cos_wu = (1.0 - t) * (1.0 + t)
-    cos_wu *= inverse
-    t *= inverse
-    t += t  # sin(W u), exactly twice t / (1 + t^2)
+    g = t * t
+    g += 1.0
+    np.divide(2.0, g, out=g)
     sin_wu = t
+    sin_wu *= g
+    cos_wu = g
+    cos_wu -= 1.0
     # d^r/du^r [hc cos(Wu) + hs sin(Wu)] = W^r (value, slope, -value, -slope)[r % 4]
+    if isinstance(hc, float) and hc == 0.0:
+        return hs * sin_wu, hs * cos_wu
+    if isinstance(hs, float) and hs == 0.0:
+        return hc * cos_wu, -hc * sin_wu
     value = hc * cos_wu
     value += hs * sin_wu
     slope = hs * cos_wu
