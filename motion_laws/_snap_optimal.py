@@ -23,7 +23,10 @@ sign. Six classes, in increasing ``D`` (``p = j_max`` implies ``m = j_max``):
 Velocity limit reached. The negative jerk pulse ends ``tau m/s`` into its ramp
 back up, at jerk ``-m (1 - tau)``, with the same class chain (the pulse area is
 ``kappa m^2/s + m q_2``, ``kappa = 1/2 + tau - tau^2/2``); ``tau`` is set by
-bisection so that the peak velocity is ``v_max``:
+bisection so that the peak velocity is ``v_max`` (for one move given as plain
+numbers, the same closed forms run on Python floats and every bisection is a
+bracketing false position, :func:`_root`, which ends within a few units in the last
+place of the same root):
 
 * ``0 < tau < 1``: ``v_max`` touched once, at ``h`` (jerk ``< 0`` there);
 * ``tau = 1``: the box cascade without cruise;
@@ -144,8 +147,9 @@ def phase_states(durations, snaps, zero, ops, *, full=True):  # arrays or floats
     j = a = v = x = j_scale = a_scale = zero
     for h, u in zip(durations, snaps, strict=True):
         flat = (u == 0) & (h > 0)
-        j = ops.where(flat & (abs(j) <= _ZERO * j_scale), 0.0, j)
-        a = ops.where(flat & (j == 0) & (abs(a) <= _ZERO * a_scale), 0.0, a)
+        if flat is not False:  # arrays, or a flat phase of one move (else nothing to clamp)
+            j = ops.where(flat & (abs(j) <= _ZERO * j_scale), 0.0, j)
+            a = ops.where(flat & (j == 0) & (abs(a) <= _ZERO * a_scale), 0.0, a)
         yield j, a, v, x
         if full:
             x = x + h * (v + h * (a / 2 + h * (j / 6 + h * u / 24)))

@@ -281,6 +281,9 @@ def _program_source(top: int, pieces: Sequence[PieceRef]) -> tuple[str, int, int
         if ("H", duration) not in loaded:
             loaded["H", duration] = emit(f"H[{duration}]")
         h = loaded["H", duration]
+        # a state is written out where it is used: one overwritten by a start value, or
+        # the end of the last piece but its position, is never computed
+        state = [s if s is None or s.isidentifier() else emit(s) for s in state]
         q: list[str | None] = [
             None if s is None else (s if _FACTORIAL[k] == 1.0 else emit(f"{s} / {_FACTORIAL[k]!r}"))
             for k, s in enumerate(state)
@@ -309,12 +312,10 @@ def _program_source(top: int, pieces: Sequence[PieceRef]) -> tuple[str, int, int
                 term = scaled(q[p], _PERM_COLUMNS[k][p])
                 if term is not None:
                     expression = term if expression is None else f"{expression} + {term}"
-            if expression is not None and not expression.isidentifier():
-                expression = emit(expression)
             end.append(expression)
         if pharm is not None:
             rot = emit(f"cmath.exp({iw} * {h})")
-            end = [emit(f"{value or '0.0'} + ({z} * {iw}**{k} * {rot}).real")
+            end = [f"({value or '0.0'}) + ({z} * {iw}**{k} * {rot}).real"
                    for k, value in enumerate(end)]
         state = end
         durations.append(h)
@@ -341,7 +342,7 @@ def _program_source(top: int, pieces: Sequence[PieceRef]) -> tuple[str, int, int
             for row in range(3)
             for terms in position_harmonics
         ]
-    last = state[0] if top and state[0] is not None else "0.0"
+    last = f"({state[0]})" if top and state[0] is not None else "0.0"
     values = [*breaks, *durations, *coefficients, *harmonic_rows, last]
     lines.append(f"    return [{', '.join(values)}]")
     return "\n".join(lines), len(positions), degree, has_harmonic

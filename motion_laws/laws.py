@@ -203,34 +203,30 @@ def _snap_law(
     :meth:`SnapPlan.states <motion_laws.planning.SnapPlan.states>`."""
     if distance == 0.0:
         return Law.from_segments(name, [], top=4, distance=0.0, limits=limits)
-    values: list[float] = []
-    kept = flat = 0
-    for k, (state, h, u) in enumerate(
-        zip(phase_states(durations, snaps, 0.0, ScalarOps, full=False), durations, snaps,
-            strict=False)
-    ):
-        values += (u, state[0], state[1])  # the snap, the jerk and acceleration at the start
-        if h > 0:
-            kept |= 1 << k
-        if u == 0:
-            flat |= 1 << k
-    program = _snap_program(len(durations), kept, flat)
+    states = list(phase_states(durations, snaps, 0.0, ScalarOps, full=False))[:-1]
+    # the values: the snaps, then the jerks and the accelerations at the phases' starts
+    values = [*snaps, *[state[0] for state in states], *[state[1] for state in states]]
+    kept = tuple(map((0.0).__lt__, durations))  # h > 0
+    flat = tuple(map((0.0).__eq__, snaps))  # u == 0
+    program = _snap_program(kept, flat)
     return program.build(name, durations, values, distance=distance, limits=limits)
 
 
 @functools.cache
-def _snap_program(phases: int, kept: int, flat: int) -> IntegrationProgram:
-    """The integration of snap phases: phase ``k`` kept where bit ``k`` of ``kept`` is set,
-    of zero snap from its exact jerk and acceleration where bit ``k`` of ``flat`` is, else
-    of its snap; the values are ``(snap, jerk, acceleration)`` phase by phase."""
+def _snap_program(kept: tuple[bool, ...], flat: tuple[bool, ...]) -> IntegrationProgram:
+    """The integration of snap phases: phase ``k`` kept where ``kept[k]``, of zero snap
+    from its exact jerk and acceleration where ``flat[k]``, else of its snap; the values
+    are the ``K`` snaps, then the ``K`` jerks and the ``K`` accelerations at the starts."""
+    phases = len(kept)
     pieces: list[PieceRef] = []
     for k in range(phases):
-        if not kept >> k & 1:
+        if not kept[k]:
             continue
-        if flat >> k & 1:
-            pieces.append((k, (None,), ((3, (3 * k + 1, False)), (2, (3 * k + 2, False))), None))
+        if flat[k]:
+            start = ((3, (phases + k, False)), (2, (2 * phases + k, False)))
+            pieces.append((k, (None,), start, None))
         else:
-            pieces.append((k, ((3 * k, False),), (), None))
+            pieces.append((k, ((k, False),), (), None))
     return integration_program(4, pieces)
 
 
