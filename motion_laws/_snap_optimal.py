@@ -182,7 +182,8 @@ def _scalar_peak_velocity(durations: list[float], snaps: list[float]) -> float:
     states = list(phase_states(durations, snaps, 0.0, ScalarOps))
     best = max(abs(state[2]) for state in states)
     for (j0, a0, v0, _), h, u in zip(states, durations, snaps, strict=False):
-        best = max(best, *_velocity_extrema(v0, a0, j0, u, h, ScalarOps))
+        if h > 0:  # a phase of zero duration has no inside
+            best = max(best, *_velocity_extrema(v0, a0, j0, u, h, ScalarOps))
     return best
 
 
