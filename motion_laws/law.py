@@ -517,6 +517,7 @@ def _evaluate_chunk(
     passes: int,
     work: np.ndarray,
     scratch: np.ndarray,
+    top: np.ndarray,
 ) -> None:
     """Derivatives ``orders`` of one local expression at local times ``u``, into ``out``.
 
@@ -524,17 +525,24 @@ def _evaluate_chunk(
     harmonic ``(W, hc, hs)``, each a number (one segment) or an array like ``u`` (each
     instant's own segment). One pass of synthetic division by ``(x - u)`` per order
     turns the coefficients into the Taylor coefficients ``x^(r)(u) / r!`` (row ``r``);
-    ``work`` (rows x instants) receives them.
+    ``work`` (rows x instants) receives them; ``scratch`` and ``top`` are buffers like
+    ``u``.
     """
     k = len(rows)
+    # row r is final after pass r: orders 0 and 1 (r! = 1) are written there directly
+    direct = {order: row for row, order in enumerate(orders) if order < min(2, k - 1)}
+    if passes and k >= 2:
+        # the top coefficient never changes: its product with u serves every pass
+        top_u = np.multiply(rows[k - 1], u, out=top)
     for r in range(passes):
         for p in range(k - 2, r - 1, -1):
-            np.multiply(rows[p + 1], u, out=scratch)
-            rows[p] = np.add(rows[p], scratch, out=work[p])
+            product = top_u if p == k - 2 else np.multiply(rows[p + 1], u, out=scratch)
+            target = out[direct[p]] if p == r and p in direct else work[p]
+            rows[p] = np.add(rows[p], product, out=target)
     for row, order in enumerate(orders):
         if order >= k:
             out[row] = 0.0
-        else:
+        elif direct.get(order) != row:
             np.multiply(rows[order], _FACTORIAL[order], out=out[row])
     if terms is None:
         return
@@ -888,6 +896,7 @@ class Law:
         size = min(n, _CHUNK)
         work = np.empty((k, size))
         scratch = np.empty(size)
+        top = np.empty(size)
         # chunks small enough for the cache: the work is a few dozen passes over them
         if n >= 256 * columns and bool((flat[1:] >= flat[:-1]).all()):
             # sorted instants: each column's run of instants with its coefficients as numbers
@@ -900,7 +909,8 @@ class Law:
                     end = min(begin + size, edges[column + 1])
                     u = np.subtract(flat[begin:end], origins[column], out=local[: end - begin])
                     _evaluate_chunk(out[:, begin:end], orders, list(rows), terms, u, passes,
-                                    work[:, : end - begin], scratch[: end - begin])
+                                    work[:, : end - begin], scratch[: end - begin],
+                                    top[: end - begin])
             return out.reshape((len(orders), *shape))
         for begin in range(0, n, size):
             end = min(begin + size, n)
@@ -912,7 +922,7 @@ class Law:
             np.take(table, idx, axis=1, out=rows, mode="clip")
             terms = None if harmonic is None else harmonic.take(idx, axis=1, mode="clip")
             _evaluate_chunk(out[:, begin:end], orders, list(rows), terms, u, passes, rows,
-                            scratch[: end - begin])
+                            scratch[: end - begin], top[: end - begin])
         return out.reshape((len(orders), *shape))
 
     def sample(

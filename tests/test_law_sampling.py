@@ -115,3 +115,19 @@ def test_large_harmonic_arguments():
     for order, expected in enumerate([hc * c + hs * s, w * (hs * c - hc * s),
                                       -w * w * (hc * c + hs * s)]):
         assert np.max(np.abs(values[order] - expected)) <= 1e-12 * w**order * 0.5
+
+
+@pytest.mark.parametrize("name", list(ml.LAWS))
+@pytest.mark.parametrize("orders", [(0, 1, 2, 3), (3, 0, 0), (4, 1), (2,)])
+def test_every_law_matches_the_direct_formula_for_any_orders(name, orders, rng):
+    """The synthetic division (each row written once, the top product shared by the
+    passes) against Horner in Python floats, for any order list, repeats included."""
+    pool = {"a_max": 20.0, "j_max": 242.0, "s_max": 5000.0}
+    for distance, v_max in ((2e-6, None), (0.2, 100 / 60), (-40.0, 100 / 60)):
+        law = ml.LAWS[name].build(distance, v_max=v_max, **pool)
+        t = instants(law, rng, 100)
+        values = law.evaluate_orders(t, orders)
+        for row, order in enumerate(orders):
+            expected = reference_values(law, t, order)
+            error = np.max(np.abs(values[row] - expected))
+            assert error <= 1e-12 * scale(law, expected, order), (law, order, error)
