@@ -145,7 +145,11 @@ def phase_states(durations, snaps, zero, ops, *, full=True):  # arrays or floats
     are not integrated (they stay ``zero``), which leaves ``j`` and ``a`` the same.
     """
     j = a = v = x = j_scale = a_scale = zero
+    scalar = ops is ScalarOps
     for h, u in zip(durations, snaps, strict=True):
+        if scalar and not h > 0:  # a phase of zero duration leaves the state as it is
+            yield j, a, v, x  # (up to the sign of a zero)
+            continue
         flat = (u == 0) & (h > 0)
         if flat is not False:  # arrays, or a flat phase of one move (else nothing to clamp)
             j = ops.where(flat & (abs(j) <= _ZERO * j_scale), 0.0, j)
