@@ -53,7 +53,7 @@ DERIVATIVE_NAMES = ("position", "velocity", "acceleration", "jerk", "snap")
 MAX_ORDER = len(DERIVATIVE_NAMES) - 1
 
 #: Instants evaluated per pass: the arrays of one pass stay in the cache.
-_CHUNK = 32768
+_CHUNK = 16384
 
 #: Default bound on the rows of :meth:`Law.sample` (10 million rows, 480 MB of data).
 DEFAULT_MAX_SAMPLES = 10_000_000
