@@ -60,7 +60,7 @@ def per_call(fn, number: int, repeat: int = 5) -> np.ndarray:
     return np.array(timeit.repeat(fn, number=number, repeat=repeat)) / number
 
 
-def alternate(ours, theirs, rounds: int = 5) -> tuple[np.ndarray, np.ndarray]:
+def alternate(ours, theirs, rounds: int = 9) -> tuple[np.ndarray, np.ndarray]:
     """Seconds of each round of two timed callables, run in alternation."""
     a, b = [], []
     for _ in range(rounds):
