@@ -101,7 +101,7 @@ def plain_scalars(
     invalid: the caller then runs the full checks, which raise the documented errors. A
     distance or a limit out of :data:`~motion_laws.SUPPORTED_MAGNITUDES` is invalid here.
     """
-    dist = _plain(distance)
+    dist = float(distance) if type(distance) in REAL_TYPES else _plain(distance)  # type: ignore[arg-type]
     if dist is None:
         return None
     dist = abs(dist)
@@ -112,7 +112,7 @@ def plain_scalars(
         if limit is None and len(values) == len(limits) + 1:
             values.append(math.inf)  # no velocity limit
             continue
-        value = _plain(limit)
+        value = float(limit) if type(limit) in REAL_TYPES else _plain(limit)  # type: ignore[arg-type]
         if value is None or not _LOW <= value <= _HIGH:
             return None
         values.append(value)
