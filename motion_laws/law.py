@@ -531,18 +531,28 @@ def _evaluate_chunk(
     k = len(rows)
     # row r is final after pass r: orders 0 and 1 (r! = 1) are written there directly
     direct = {order: row for row, order in enumerate(orders) if order < min(2, k - 1)}
+    written = set()
     if passes and k >= 2:
         # the top coefficient never changes: its product with u serves every pass
         top_u = np.multiply(rows[k - 1], u, out=top)
     for r in range(passes):
         for p in range(k - 2, r - 1, -1):
-            product = top_u if p == k - 2 else np.multiply(rows[p + 1], u, out=scratch)
+            upper = rows[p + 1]
+            if type(upper) is float and upper == 0.0:
+                continue  # a zero coefficient of one segment adds nothing: its row stays
             target = out[direct[p]] if p == r and p in direct else work[p]
-            rows[p] = np.add(rows[p], product, out=target)
+            if p < k - 2 and type(rows[p]) is float and rows[p] == 0.0:
+                # 0 + x u is x u (up to the sign of a zero): the product in place
+                rows[p] = np.multiply(upper, u, out=target)
+            else:
+                product = top_u if p == k - 2 else np.multiply(upper, u, out=scratch)
+                rows[p] = np.add(rows[p], product, out=target)
+            if p == r and p in direct:
+                written.add(p)
     for row, order in enumerate(orders):
         if order >= k:
             out[row] = 0.0
-        elif direct.get(order) != row:
+        elif direct.get(order) != row or order not in written:
             np.multiply(rows[order], _FACTORIAL[order], out=out[row])
     if terms is None:
         return
