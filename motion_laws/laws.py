@@ -162,7 +162,7 @@ def _cascade_law(
     return program.build(name, lengths, heights, distance=distance, limits=limits)
 
 
-@functools.cache
+@functools.lru_cache(maxsize=256)  # one program per structure met, the recent ones kept
 def _cascade_program(n: int, kept: int) -> IntegrationProgram:
     """The integration of an ``n``-box cascade whose plateau ``i`` is kept where bit ``i``
     of ``kept`` is set.
@@ -212,7 +212,7 @@ def _snap_law(
     return program.build(name, durations, values, distance=distance, limits=limits)
 
 
-@functools.cache
+@functools.lru_cache(maxsize=256)  # one program per structure met, the recent ones kept
 def _snap_program(kept: tuple[bool, ...], flat: tuple[bool, ...]) -> IntegrationProgram:
     """The integration of snap phases: phase ``k`` kept where ``kept[k]``, of zero snap
     from its exact jerk and acceleration where ``flat[k]``, else of its snap; the values
@@ -488,7 +488,7 @@ def _smooth_law(name: str, distance: float, a_max: float, v_max: float | None) -
     return program.build(name, durations, values, distance=distance, limits=limits)
 
 
-@functools.cache
+@functools.lru_cache(maxsize=256)  # one program per structure met, the recent ones kept
 def _smooth_program(name: str, cruise: bool, kept: int) -> IntegrationProgram:
     """The integration of a smooth law's acceleration pieces (with a cruise between its
     halves if ``cruise``), piece ``k`` kept where bit ``k`` of ``kept`` is set. The values
