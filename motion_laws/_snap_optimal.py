@@ -379,7 +379,7 @@ def _root(fun, lo: float, hi: float, f_lo: float | None = None,
     if f_hi < 0:
         return hi, hi
     side = 0
-    widths = [hi - lo] * 3
+    widths = [math.inf] * 3  # the widths of the last three steps
     for _ in range(200):
         width = hi - lo
         step = 2.0 * eps * max(abs(lo), abs(hi), 1e-300)
