@@ -53,7 +53,7 @@ DERIVATIVE_NAMES = ("position", "velocity", "acceleration", "jerk", "snap")
 MAX_ORDER = len(DERIVATIVE_NAMES) - 1
 
 #: Instants evaluated per pass: the arrays of one pass stay in the cache.
-_CHUNK = 32768
+_CHUNK = 16384
 
 #: Default bound on the rows of :meth:`Law.sample` (10 million rows, 480 MB of data).
 DEFAULT_MAX_SAMPLES = 10_000_000
@@ -217,6 +217,297 @@ def _integrate(
     return kept, positions, position_harmonics, (state[0] if top else 0.0)
 
 
+#: A coefficient of an integration program: ``None`` (an exact zero) or ``(index, negate)``,
+#: the value ``values[index]`` of the program's call, negated if ``negate``.
+ValueRef = tuple[int, bool] | None
+#: One piece of an integration program: the index of its duration in the call's
+#: ``durations`` (``None`` for a piece of zero duration, dropped but for its start
+#: values), its top derivative's coefficients (ascending powers of the local time), its
+#: exact start values ``(order, value)`` and its harmonic term ``(W, hc, hs)`` or ``None``.
+PieceRef = tuple[
+    int | None,
+    tuple[ValueRef, ...],
+    tuple[tuple[int, ValueRef], ...],
+    tuple[ValueRef, ValueRef, ValueRef] | None,
+]
+
+
+def _program_source(top: int, pieces: Sequence[PieceRef]) -> tuple[str, int, int, bool]:
+    """Straight-line source of :func:`_integrate` for one structure of pieces.
+
+    Returns the source of ``program(H, V) -> [breaks..., kept durations...,
+    coefficients..., end]`` (the breakpoints of :func:`_breaks`, the coefficients in
+    the layout of :attr:`Law.coeffs`, row by row, then the harmonic rows ``W, hc, hs``
+    if any piece has a harmonic term), the number of kept segments, the number of
+    coefficient rows and whether there are harmonic rows. Every operation of
+    :func:`_integrate` is written out in the same order on the same operands, except
+    the exact ones (a product by 1.0, a quotient by 1.0, a sum with or a product of a
+    known zero): the result is the same to the last bit but for the sign of a zero.
+    """
+    lines = ["def program(H, V):"]
+    counter = [0]
+
+    def emit(expression: str) -> str:
+        counter[0] += 1
+        name = f"x{counter[0]}"
+        lines.append(f"    {name} = {expression}")
+        return name
+
+    loaded: dict[object, str] = {}  # each value loaded (and negated) once
+
+    def value(ref: ValueRef) -> str | None:
+        if ref is None:
+            return None
+        if ref not in loaded:
+            index, negate = ref
+            loaded[ref] = emit(f"-V[{index}]" if negate else f"V[{index}]")
+        return loaded[ref]
+
+    def scaled(name: str | None, factor: float) -> str | None:
+        if name is None:
+            return None
+        return name if factor == 1.0 else f"{name} * {factor!r}"
+
+    ratios = _INTEGRATION_FACTORS[top]
+    state: list[str | None] = [None] * top
+    durations: list[str] = []
+    positions: list[list[str | None]] = []
+    position_harmonics: list[tuple[str, str, str] | None] = []
+    for duration, poly, start, harmonic in pieces:
+        for order, ref in start:
+            state[order] = value(ref)
+        if duration is None:
+            continue
+        if ("H", duration) not in loaded:
+            loaded["H", duration] = emit(f"H[{duration}]")
+        h = loaded["H", duration]
+        # a state is written out where it is used: one overwritten by a start value, or
+        # the end of the last piece but its position, is never computed
+        state = [s if s is None or s.isidentifier() else emit(s) for s in state]
+        q: list[str | None] = [
+            None if s is None else (s if _FACTORIAL[k] == 1.0 else emit(f"{s} / {_FACTORIAL[k]!r}"))
+            for k, s in enumerate(state)
+        ]
+        for c, ratio in zip(poly, ratios, strict=False):
+            term = scaled(value(c), ratio)
+            q.append(None if term is None else emit(term))
+        pharm = None
+        if harmonic is not None:
+            w, hc, hs = (value(ref) or "0.0" for ref in harmonic)
+            iw = emit(f"1j * {w}")
+            z = emit(f"complex({hc}, -{hs}) / {iw}**{top}")
+            for k in range(top):
+                correction = f"({z} * {iw}**{k}).real"
+                if _FACTORIAL[k] != 1.0:
+                    correction += f" / {_FACTORIAL[k]!r}"
+                q[k] = emit(f"-{correction}" if q[k] is None else f"{q[k]} - {correction}")
+            pharm = (w, emit(f"{z}.real"), emit(f"-{z}.imag"))
+        n = len(q)
+        end: list[str | None] = []
+        for k in range(top):
+            expression = scaled(q[n - 1], _PERM_COLUMNS[k][n - 1])
+            for p in range(n - 2, k - 1, -1):
+                if expression is not None:
+                    expression = f"({expression}) * {h}"
+                term = scaled(q[p], _PERM_COLUMNS[k][p])
+                if term is not None:
+                    expression = term if expression is None else f"{expression} + {term}"
+            end.append(expression)
+        if pharm is not None:
+            rot = emit(f"cmath.exp({iw} * {h})")
+            end = [f"({value or '0.0'}) + ({z} * {iw}**{k} * {rot}).real"
+                   for k, value in enumerate(end)]
+        state = end
+        durations.append(h)
+        positions.append(q)
+        position_harmonics.append(pharm)
+    degree = max(map(len, positions), default=0)
+    coefficients: list[str] = [
+        q[power] or "0.0" if power < len(q) else "0.0"
+        for power in range(degree - 1, -1, -1)
+        for q in positions
+    ]
+    # the breakpoints: running sums rounded down as in _breaks
+    breaks = ["0.0"]
+    for h in durations:
+        lines.append(f"    b{len(breaks)} = {breaks[-1]} + {h}")
+        lines.append(f"    if b{len(breaks)} - {breaks[-1]} > {h}:")
+        lines.append(f"        b{len(breaks)} = _round_down({breaks[-1]}, b{len(breaks)}, {h})")
+        breaks.append(f"b{len(breaks)}")
+    harmonic_rows: list[str] = []
+    has_harmonic = position_harmonics.count(None) < len(position_harmonics)
+    if has_harmonic:
+        harmonic_rows = [
+            "0.0" if terms is None else terms[row]
+            for row in range(3)
+            for terms in position_harmonics
+        ]
+    last = f"({state[0]})" if top and state[0] is not None else "0.0"
+    values = [*breaks, *durations, *coefficients, *harmonic_rows, last]
+    lines.append(f"    return [{', '.join(values)}]")
+    return "\n".join(lines), len(positions), degree, has_harmonic
+
+
+def _round_down(start: float, end: float, h: float) -> float:
+    """``end`` rounded down until ``end - start <= h`` (one step of :func:`_breaks`)."""
+    while end - start > h:
+        end = math.nextafter(end, -math.inf)
+    return end
+
+
+@dataclass(frozen=True, eq=False)
+class IntegrationProgram:
+    """:meth:`Law.from_pieces` compiled for one structure of pieces.
+
+    A generator whose pieces always have the same structure (which pieces are kept,
+    which coefficients and start values are zero, which are given) builds the
+    program once (:func:`integration_program`) and calls :meth:`build` with the
+    numbers alone: the same integration as :meth:`Law.from_pieces`, written out as
+    straight-line Python, the law's arrays in one allocation.
+
+    Attributes
+    ----------
+    top : int
+        Order of the derivative the pieces give (1..4).
+    pieces : tuple
+        The structure (see :func:`integration_program`).
+    """
+
+    top: int
+    pieces: tuple[PieceRef, ...]
+    _function: Callable[[Sequence[float], Sequence[float]], list[float]] = field(repr=False)
+    _segments: int = field(repr=False)
+    _rows: int = field(repr=False)
+    _harmonic: bool = field(repr=False)
+
+    def build(
+        self,
+        name: str,
+        durations: Sequence[float],
+        values: Sequence[float],
+        *,
+        distance: float,
+        limits: Mapping[str, float],
+    ) -> Law:
+        """The law of these numbers: :meth:`Law.from_pieces` on the pieces they fill in.
+
+        Parameters
+        ----------
+        name : str
+            Law name.
+        durations : sequence of float
+            The durations the pieces refer to (s); every kept piece's duration > 0.
+        values : sequence of float
+            The values the coefficients and start values refer to.
+        distance : float
+            The distance the pieces move (checked on integration, as there).
+        limits : mapping
+            Limits recorded on the law.
+
+        Returns
+        -------
+        Law
+        """
+        out = self._function(durations, values)
+        end = out[-1]
+        m = self._segments
+        if not m:
+            return Law._trusted(
+                name, np.zeros(1), np.zeros((1, 0)), 0.0, limits, None, np.zeros(0)
+            )
+        if not math.isclose(end, distance, rel_tol=1e-9, abs_tol=1e-300):
+            raise AssertionError(f"{name}: integrated end {end!r} != distance {distance!r}")
+        buffer = np.fromiter(out, float, len(out))
+        buffer.setflags(write=False)  # and so every view of it
+        end_coeffs = 2 * m + 1 + self._rows * m
+        harmonic = None
+        if self._harmonic:
+            harmonic = buffer[end_coeffs : end_coeffs + 3 * m].reshape(3, m)
+        law = object.__new__(Law)
+        law.__dict__.update(
+            name=name, breaks=buffer[: m + 1],
+            coeffs=buffer[2 * m + 1 : end_coeffs].reshape(self._rows, m),
+            distance=float(distance), limits=MappingProxyType(dict(limits)), harmonic=harmonic,
+            durations=buffer[m + 1 : 2 * m + 1],
+        )
+        return law
+
+
+def integration_program(top: int, pieces: Sequence[PieceRef]) -> IntegrationProgram:
+    """Compile :meth:`Law.from_pieces` for one structure of polynomial pieces.
+
+    Parameters
+    ----------
+    top : int
+        Order of the derivative the pieces give (1..4 for the laws; any box cascade).
+    pieces : sequence of (int or None, tuple, tuple, tuple or None)
+        Per piece: the index of its duration in ``durations`` (``None`` for a piece
+        of zero duration, whose start values still apply), the coefficients of its
+        top derivative in ascending powers, its start values as
+        ``(order, coefficient)`` pairs and its harmonic term ``(W, hc, hs)`` of the
+        top derivative (``None`` for none). A coefficient is
+        ``None`` (exactly zero) or ``(index, negate)``: ``values[index]`` of the
+        call, negated if ``negate``.
+
+    Returns
+    -------
+    IntegrationProgram
+        ``program.build(name, durations, values, distance=..., limits=...)`` equals
+        ``Law.from_pieces`` on the same pieces, to the last bit but for the sign of
+        a zero coefficient.
+    """
+    top = check_integer("top", top, minimum=1, maximum=len(_INTEGRATION_FACTORS) - 1)
+    pieces = tuple(
+        (duration, tuple(poly), tuple(start), harmonic)
+        for duration, poly, start, harmonic in pieces
+    )
+    source, segments, rows, harmonic = _program_source(top, pieces)
+    namespace: dict[str, object] = {"_round_down": _round_down, "cmath": cmath}
+    exec(source, namespace)  # built from numbers and indices only
+    function = cast(Callable[[Sequence[float], Sequence[float]], list[float]],
+                    namespace["program"])
+    return IntegrationProgram(top, pieces, function, segments, rows, harmonic)
+
+
+def _harmonic_terms(
+    w: float | np.ndarray, hc: float | np.ndarray, hs: float | np.ndarray, u: np.ndarray,
+    scratch: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """``hc cos(W u) + hs sin(W u)`` and ``hs cos(W u) - hc sin(W u)``.
+
+    Notes
+    -----
+    With ``t = tan(W u / 2)`` and ``g = 2 / (1 + t^2)``, ``cos(W u) = g - 1`` and
+    ``sin(W u) = t g``: one tangent in place of a cosine and a sine, at half their
+    cost. The map from ``t`` is well conditioned everywhere, ``t -> inf`` (``W u`` an
+    odd multiple of ``pi``) included, where it tends to ``(-1, 0)``; the error is
+    within a few units in the last place of the amplitude ``|hc| + |hs|``, as with
+    the direct cosine and sine (``tan`` reduces ``W u / 2`` exactly as they reduce
+    ``W u``). ``t^2`` cannot overflow: ``|t| <= 1 / (ulp(pi/2) / 2)``, about 1e16,
+    for any double. A coefficient given as the number zero drops its terms (the same
+    values, up to the sign of a zero).
+    """
+    t = np.multiply(0.5 * w, u, out=scratch)  # exactly half of W u
+    np.tan(t, out=t)
+    g = t * t
+    g += 1.0
+    np.divide(2.0, g, out=g)
+    sin_wu = t
+    sin_wu *= g
+    cos_wu = g
+    cos_wu -= 1.0
+    # d^r/du^r [hc cos(Wu) + hs sin(Wu)] = W^r (value, slope, -value, -slope)[r % 4]
+    if isinstance(hc, float) and hc == 0.0:
+        return hs * sin_wu, hs * cos_wu
+    if isinstance(hs, float) and hs == 0.0:
+        return hc * cos_wu, -hc * sin_wu
+    value = hc * cos_wu
+    value += hs * sin_wu
+    slope = hs * cos_wu
+    slope -= hc * sin_wu
+    return value, slope
+
+
 def _evaluate_chunk(
     out: np.ndarray,
     orders: Sequence[int],
@@ -226,6 +517,7 @@ def _evaluate_chunk(
     passes: int,
     work: np.ndarray,
     scratch: np.ndarray,
+    top: np.ndarray,
 ) -> None:
     """Derivatives ``orders`` of one local expression at local times ``u``, into ``out``.
 
@@ -233,27 +525,39 @@ def _evaluate_chunk(
     harmonic ``(W, hc, hs)``, each a number (one segment) or an array like ``u`` (each
     instant's own segment). One pass of synthetic division by ``(x - u)`` per order
     turns the coefficients into the Taylor coefficients ``x^(r)(u) / r!`` (row ``r``);
-    ``work`` (rows x instants) receives them.
+    ``work`` (rows x instants) receives them; ``scratch`` and ``top`` are buffers like
+    ``u``.
     """
     k = len(rows)
+    # row r is final after pass r: orders 0 and 1 (r! = 1) are written there directly
+    direct = {order: row for row, order in enumerate(orders) if order < min(2, k - 1)}
+    written = set()
+    if passes and k >= 2:
+        # the top coefficient never changes: its product with u serves every pass
+        top_u = np.multiply(rows[k - 1], u, out=top)
     for r in range(passes):
         for p in range(k - 2, r - 1, -1):
-            np.multiply(rows[p + 1], u, out=scratch)
-            rows[p] = np.add(rows[p], scratch, out=work[p])
+            upper = rows[p + 1]
+            if type(upper) is float and upper == 0.0:
+                continue  # a zero coefficient of one segment adds nothing: its row stays
+            target = out[direct[p]] if p == r and p in direct else work[p]
+            if p < k - 2 and type(rows[p]) is float and rows[p] == 0.0:
+                # 0 + x u is x u (up to the sign of a zero): the product in place
+                rows[p] = np.multiply(upper, u, out=target)
+            else:
+                product = top_u if p == k - 2 else np.multiply(upper, u, out=scratch)
+                rows[p] = np.add(rows[p], product, out=target)
+            if p == r and p in direct:
+                written.add(p)
     for row, order in enumerate(orders):
         if order >= k:
             out[row] = 0.0
-        else:
+        elif direct.get(order) != row or order not in written:
             np.multiply(rows[order], _FACTORIAL[order], out=out[row])
     if terms is None:
         return
     w, hc, hs = terms
-    theta = np.multiply(w, u, out=scratch)
-    cos_wu = np.cos(theta)
-    sin_wu = np.sin(theta, out=theta)
-    # d^r/du^r [hc cos(Wu) + hs sin(Wu)] = W^r (value, slope, -value, -slope)[r % 4]
-    value = hc * cos_wu + hs * sin_wu
-    slope = hs * cos_wu - hc * sin_wu
+    value, slope = _harmonic_terms(w, hc, hs, u, scratch)
     power, reached = 1.0, 0
     for row, order in sorted(enumerate(orders), key=lambda item: item[1]):
         while reached < order:
@@ -345,15 +649,13 @@ class Law:
         durations: np.ndarray,
     ) -> None:
         for array in (breaks, coeffs, harmonic, durations):
-            if array is not None:
+            if array is not None and array.flags.writeable:
                 array.setflags(write=False)
-        set_field = object.__setattr__
-        set_field(self, "breaks", breaks)
-        set_field(self, "coeffs", coeffs)
-        set_field(self, "distance", float(distance))
-        set_field(self, "limits", MappingProxyType(dict(limits)))
-        set_field(self, "harmonic", harmonic)
-        set_field(self, "durations", durations)
+        # the frozen fields, written once (a dataclass field lives in the instance dict)
+        self.__dict__.update(
+            breaks=breaks, coeffs=coeffs, distance=float(distance),
+            limits=MappingProxyType(dict(limits)), harmonic=harmonic, durations=durations,
+        )
 
     @classmethod
     def _trusted(
@@ -368,7 +670,7 @@ class Law:
     ) -> Law:
         """Construct from arrays already known to be valid (the generators' path)."""
         law = object.__new__(cls)
-        object.__setattr__(law, "name", name)
+        law.__dict__["name"] = name
         law._set(breaks, coeffs, distance, limits, harmonic, durations)
         return law
 
@@ -604,6 +906,7 @@ class Law:
         size = min(n, _CHUNK)
         work = np.empty((k, size))
         scratch = np.empty(size)
+        top = np.empty(size)
         # chunks small enough for the cache: the work is a few dozen passes over them
         if n >= 256 * columns and bool((flat[1:] >= flat[:-1]).all()):
             # sorted instants: each column's run of instants with its coefficients as numbers
@@ -616,7 +919,8 @@ class Law:
                     end = min(begin + size, edges[column + 1])
                     u = np.subtract(flat[begin:end], origins[column], out=local[: end - begin])
                     _evaluate_chunk(out[:, begin:end], orders, list(rows), terms, u, passes,
-                                    work[:, : end - begin], scratch[: end - begin])
+                                    work[:, : end - begin], scratch[: end - begin],
+                                    top[: end - begin])
             return out.reshape((len(orders), *shape))
         for begin in range(0, n, size):
             end = min(begin + size, n)
@@ -628,7 +932,7 @@ class Law:
             np.take(table, idx, axis=1, out=rows, mode="clip")
             terms = None if harmonic is None else harmonic.take(idx, axis=1, mode="clip")
             _evaluate_chunk(out[:, begin:end], orders, list(rows), terms, u, passes, rows,
-                            scratch[: end - begin])
+                            scratch[: end - begin], top[: end - begin])
         return out.reshape((len(orders), *shape))
 
     def sample(

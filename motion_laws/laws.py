@@ -22,14 +22,16 @@ To build a law for a prescribed duration keeping its shape, use
 
 from __future__ import annotations
 
+import functools
 import math
 import sys
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import pandas as pd
 
-from ._cascade import CascadePlan, cascade_structure, plain_scalars
+from ._cascade import CascadePlan, ScalarOps, cascade_structure, plain_scalars
+from ._snap_optimal import phase_states, scalar_phases
 from ._validation import (
     ParameterError,
     check_choice,
@@ -39,9 +41,18 @@ from ._validation import (
     check_optional_limit,
     check_real,
 )
-from .law import Law, Segment, check_law
+from .law import (
+    IntegrationProgram,
+    Law,
+    PieceRef,
+    ValueRef,
+    check_law,
+    integration_program,
+)
 from .planning import (
     SnapPlan,
+    bang_bang_widths,
+    jerk_widths,
     plan_bang_bang_acceleration,
     plan_jerk_limited,
     plan_snap_limited,
@@ -112,47 +123,63 @@ def law_from_plan(name: str, plan: CascadePlan, limits: Mapping[str, float]) -> 
             f"law_from_plan takes the plan of a single move, got distance of shape "
             f"{plan.distance.shape}"
         )
-    distance = float(plan.distance)
-    widths = plan.widths.tolist()
+    return _cascade_law(name, float(plan.distance), plan.widths.tolist(), limits)
+
+
+def _cascade_law(
+    name: str, distance: float, widths: list[float], limits: Mapping[str, float]
+) -> Law:
+    """:func:`law_from_plan` on the plan's numbers (its Notes)."""
     n = len(widths)
     if distance == 0.0:
         return Law.from_segments(name, [], top=n, distance=0.0, limits=limits)
     # lengths[i]: the segment that follows a subset whose lowest absent width is w_i
     lengths = []
-    for i, w in enumerate(widths):
-        if i == n - 1:
-            lengths.append(w)
-            continue
-        length = math.fsum([w, *(-x for x in widths[i + 1 :])])
+    kept = 0  # bit i: plateau i kept
+    for i in range(n - 1):
+        w = widths[i]
+        # correctly rounded: a difference of two widths is fsum's own result
+        length = w - widths[-1] if i == n - 2 else math.fsum([w, *[-x for x in widths[i + 1 :]]])
         if length < -1e-9 * w:
             raise ParameterError(
                 f"plan widths must be ordered so that w_k >= w_(k+1) + ... + w_n, got {widths!r}"
             )
         # a tie up to the rounding of the planner's closed forms: no plateau at all
-        lengths.append(length if length > _TIE * w else 0.0)
+        if length > _TIE * w:
+            kept |= 1 << i
+        else:
+            length = 0.0
+        lengths.append(length)
+    lengths.append(widths[-1])
+    if widths[-1] > 0.0:
+        kept |= 1 << (n - 1)
     heights = []  # D / (w_1 ... w_k), k = 1..n
     product = 1.0
     for w in widths:
         product *= w
         heights.append(distance / product)
-    top = heights[-1]
-    values = {1: (top,), 0: (0.0,), -1: (-top,)}
-    durations: list[float] = []
-    polys: list[tuple[float, ...]] = []
-    starts: list[dict[int, float] | None] = []
+    program = _cascade_program(n, kept)
+    return program.build(name, lengths, heights, distance=distance, limits=limits)
+
+
+@functools.lru_cache(maxsize=256)  # one program per structure met, the recent ones kept
+def _cascade_program(n: int, kept: int) -> IntegrationProgram:
+    """The integration of an ``n``-box cascade whose plateau ``i`` is kept where bit ``i``
+    of ``kept`` is set.
+
+    The pieces of :func:`law_from_plan` (its Notes) with durations ``lengths`` and
+    values ``heights``: the order-``n`` derivative is ``0`` or ``+-heights[n - 1]``
+    and the plateaus start at ``+-heights[k - 1]``, the levels above at ``0``.
+    """
+    pieces = []
     for i, sign, order, order_sign in cascade_structure(n):
-        durations.append(lengths[i])
-        polys.append(values[sign])
+        poly = (None if sign == 0 else (n - 1, sign < 0),)
+        start: tuple[tuple[int, ValueRef], ...] = ()
         if order:
-            start = dict.fromkeys(range(order + 1, n), 0.0)
-            start[order] = heights[order - 1] if order_sign > 0 else -heights[order - 1]
-            starts.append(start)
-        else:
-            starts.append(None)
-    full = len(durations)
-    return Law.from_pieces(
-        name, n, durations, polys, [None] * full, starts, distance=distance, limits=limits
-    )
+            start = ((order, (order - 1, order_sign < 0)),
+                     *((k, None) for k in range(order + 1, n)))
+        pieces.append((i if kept >> i & 1 else None, poly, start, None))
+    return integration_program(n, pieces)
 
 
 def law_from_snap_plan(name: str, plan: SnapPlan, limits: Mapping[str, float]) -> Law:
@@ -163,17 +190,44 @@ def law_from_snap_plan(name: str, plan: SnapPlan, limits: Mapping[str, float]) -
             f"law_from_snap_plan takes the plan of a single move, got distance of shape "
             f"{plan.distance.shape}"
         )
-    distance = float(plan.distance)
+    return _snap_law(name, float(plan.distance), plan.durations.tolist(), plan.snap.tolist(),
+                     limits)
+
+
+def _snap_law(
+    name: str, distance: float, durations: list[float], snaps: list[float],
+    limits: Mapping[str, float],
+) -> Law:
+    """:func:`law_from_snap_plan` on the plan's numbers: the phases of positive duration,
+    each zero-snap phase starting from the exact jerk and acceleration of
+    :meth:`SnapPlan.states <motion_laws.planning.SnapPlan.states>`."""
     if distance == 0.0:
         return Law.from_segments(name, [], top=4, distance=0.0, limits=limits)
-    j, a, _, _ = plan.states()
-    segments = []
-    for k, (h, u) in enumerate(zip(plan.durations.tolist(), plan.snap.tolist(), strict=True)):
-        if h <= 0:
+    states = list(phase_states(durations, snaps, 0.0, ScalarOps, full=False))[:-1]
+    # the values: the snaps, then the jerks and the accelerations at the phases' starts
+    values = [*snaps, *[state[0] for state in states], *[state[1] for state in states]]
+    kept = tuple(map((0.0).__lt__, durations))  # h > 0
+    flat = tuple(map((0.0).__eq__, snaps))  # u == 0
+    program = _snap_program(kept, flat)
+    return program.build(name, durations, values, distance=distance, limits=limits)
+
+
+@functools.lru_cache(maxsize=256)  # one program per structure met, the recent ones kept
+def _snap_program(kept: tuple[bool, ...], flat: tuple[bool, ...]) -> IntegrationProgram:
+    """The integration of snap phases: phase ``k`` kept where ``kept[k]``, of zero snap
+    from its exact jerk and acceleration where ``flat[k]``, else of its snap; the values
+    are the ``K`` snaps, then the ``K`` jerks and the ``K`` accelerations at the starts."""
+    phases = len(kept)
+    pieces: list[PieceRef] = []
+    for k in range(phases):
+        if not kept[k]:
             continue
-        start = {3: float(j[k]), 2: float(a[k])} if u == 0 else None
-        segments.append(Segment(h, (u,), start=start))
-    return Law.from_segments(name, segments, top=4, distance=distance, limits=limits)
+        if flat[k]:
+            start = ((3, (phases + k, False)), (2, (2 * phases + k, False)))
+            pieces.append((k, (None,), start, None))
+        else:
+            pieces.append((k, ((k, False),), (), None))
+    return integration_program(4, pieces)
 
 
 def _single_move(**values: object) -> None:
@@ -208,6 +262,11 @@ def bang_bang_acceleration(distance: float, *, a_max: float, v_max: float | None
     ``+A_m`` for ``v/A_m``, cruise at ``v = min(V_m, sqrt(A_m |D|))``, then
     ``-A_m`` (paper eqs. 7-9). ``T_f = |D|/v + v/A_m``.
     """
+    scalars = plain_scalars(distance, (a_max,), v_max)
+    if scalars is not None:  # one valid move as plain numbers: no plan arrays
+        _, a, v_lim = scalars
+        return _cascade_law("bang_bang_acceleration", float(distance),
+                            bang_bang_widths(*scalars), {"a_max": a, "v_max": v_lim})
     _single_move(distance=distance, a_max=a_max, v_max=v_max)
     plan = plan_bang_bang_acceleration(distance, a_max=a_max, v_max=v_max)
     return law_from_plan("bang_bang_acceleration", plan, _limits(a_max=a_max, v_max=v_max))
@@ -238,6 +297,11 @@ def jerk_limited(
     A step through boxes of widths ``D/v, v/a, a/J_m`` (paper §3.1; see docs/theory.md, §4);
     see :func:`motion_laws.planning.plan_jerk_limited` for the degenerate cases.
     """
+    scalars = plain_scalars(distance, (a_max, j_max), v_max)
+    if scalars is not None:  # one valid move as plain numbers: no plan arrays
+        _, a, j, v_lim = scalars
+        return _cascade_law("jerk_limited", float(distance),
+                            jerk_widths(*scalars), {"a_max": a, "j_max": j, "v_max": v_lim})
     _single_move(distance=distance, a_max=a_max, j_max=j_max, v_max=v_max)
     plan = plan_jerk_limited(distance, a_max=a_max, j_max=j_max, v_max=v_max)
     return law_from_plan("jerk_limited", plan, _limits(a_max=a_max, j_max=j_max, v_max=v_max))
@@ -273,6 +337,12 @@ def snap_limited(
     phase, and otherwise a profile whose jerk does not return to zero where the
     acceleration changes sign.
     """
+    scalars = plain_scalars(distance, (a_max, j_max, s_max), v_max)
+    if scalars is not None:  # one valid move as plain numbers: no plan arrays
+        _, a, j, s, v_lim = scalars
+        phases, snaps = scalar_phases(float(distance), a, j, s, v_lim)
+        return _snap_law("snap_limited", float(distance), phases, snaps,
+                         {"a_max": a, "j_max": j, "s_max": s, "v_max": v_lim})
     _single_move(distance=distance, a_max=a_max, j_max=j_max, s_max=s_max, v_max=v_max)
     plan = plan_snap_limited(distance, a_max=a_max, j_max=j_max, s_max=s_max, v_max=v_max)
     limits = _limits(a_max=a_max, j_max=j_max, s_max=s_max, v_max=v_max)
@@ -400,29 +470,50 @@ def _smooth_law(name: str, distance: float, a_max: float, v_max: float | None) -
     scale = sign * dist / period**2
     inv = 1.0 / period
     durations: list[float] = []
-    polys: list[Sequence[float]] = []
-    harmonics: list[tuple[float, float, float] | None] = []
+    values: list[float] = []
     for half, then_cruise in zip(shape.halves, (cruise > 0.0, False), strict=True):
         for length, poly, harmonic in half:
             durations.append(length * period)
             # poly(lo + u/T): the local coefficient of u^k is scale c_k / T^k
             factor = scale
-            local = []
             for c in poly:
-                local.append(factor * c)
+                values.append(factor * c)
                 factor *= inv
-            polys.append(local)
             if harmonic is not None:
-                harmonic = (harmonic[0] / period, scale * harmonic[1], scale * harmonic[2])
-            harmonics.append(harmonic)
+                values += (harmonic[0] / period, scale * harmonic[1], scale * harmonic[2])
         if then_cruise:
             durations.append(cruise)
-            polys.append((0.0,))
-            harmonics.append(None)
-    return Law.from_pieces(
-        name, 2, durations, polys, harmonics, [None] * len(durations),
-        distance=distance, limits=limits,
-    )
+    kept = sum(1 << k for k, h in enumerate(durations) if h > 0.0)
+    program = _smooth_program(name, cruise > 0.0, kept)
+    return program.build(name, durations, values, distance=distance, limits=limits)
+
+
+@functools.lru_cache(maxsize=256)  # one program per structure met, the recent ones kept
+def _smooth_program(name: str, cruise: bool, kept: int) -> IntegrationProgram:
+    """The integration of a smooth law's acceleration pieces (with a cruise between its
+    halves if ``cruise``), piece ``k`` kept where bit ``k`` of ``kept`` is set. The values
+    are, piece by piece, the local coefficients and the harmonic term ``(W, hc, hs)``
+    of :func:`_smooth_law`; the durations, the pieces' and the cruise's."""
+    pieces: list[PieceRef] = []
+    index = 0
+
+    def ref(shape_value: float) -> ValueRef:
+        nonlocal index
+        index += 1
+        return None if shape_value == 0.0 else (index - 1, False)
+
+    for half, then_cruise in zip(_SHAPES[name].halves, (cruise, False), strict=True):
+        for _, poly, harmonic in half:
+            k = len(pieces)
+            polyref = tuple(ref(c) for c in poly)
+            harmonicref = None
+            if harmonic is not None:
+                harmonicref = (ref(harmonic[0]), ref(harmonic[1]), ref(harmonic[2]))
+            pieces.append((k if kept >> k & 1 else None, polyref, (), harmonicref))
+        if then_cruise:
+            k = len(pieces)
+            pieces.append((k if kept >> k & 1 else None, (None,), (), None))
+    return integration_program(2, pieces)
 
 
 def _smooth_generator(name: str, equation: str, formula: str) -> Callable[..., Law]:
@@ -511,10 +602,10 @@ class LawSpec:
         ``limits`` may hold more limits than the law uses (a common pool for every
         law); a required limit that is missing raises ``ValueError``.
         """
-        missing = [k for k in self.limits if limits.get(k) is None]
-        if missing:
+        kwargs = {k: limits.get(k) for k in self.limits}
+        if None in kwargs.values():
+            missing = [k for k, v in kwargs.items() if v is None]
             raise ValueError(f"law {self.name!r} needs the limits {', '.join(missing)}")
-        kwargs = {k: limits[k] for k in self.limits}
         return self.function(distance, v_max=limits.get("v_max"), **kwargs)
 
 
