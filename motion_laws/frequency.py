@@ -47,7 +47,7 @@ import pandas as pd
 
 from ._validation import ParameterError, check_nonnegative
 from .axis import FlexibleMode, TwoMassAxis, mode_of
-from .law import DERIVATIVE_NAMES, MAX_ORDER, Law, _check_order, check_law
+from .law import DERIVATIVE_NAMES, MAX_ORDER, Law, check_law, check_order
 
 __all__ = [
     "Decay",
@@ -411,7 +411,7 @@ def laplace_transform(law: Law, s: object, *, order: int = 2) -> np.ndarray | co
     :func:`pole_transform`, which is referred to the end of the move.
     """
     law = check_law(law)
-    order = _check_order(order)
+    order = check_order(order)
     arr = _as_complex("s", s)
     return _result(_transform(law, arr.reshape(-1), order), arr.shape)
 
@@ -444,7 +444,7 @@ def spectrum(law: Law, frequency: object, *, order: int = 2) -> np.ndarray | com
     acceleration).
     """
     law = check_law(law)
-    order = _check_order(order)
+    order = check_order(order)
     f = np.asarray(check_nonnegative("frequency", frequency), dtype=float)
     s = 2j * math.pi * f.reshape(-1)
     return _result(_transform(law, s, order), f.shape)
@@ -543,7 +543,7 @@ def asymptotic_decay(law: Law, order: int = 2) -> Decay:
     count, as for :attr:`motion_laws.Law.peaks`.
     """
     law = check_law(law)
-    order = _check_order(order)
+    order = check_order(order)
     if law.n_segments == 0:
         raise ParameterError("law has zero distance: its spectrum is zero and has no decay")
     nodes = _nodes(law, order)
@@ -635,7 +635,7 @@ def spectrum_envelope(law: Law, frequency: object, *, order: int = 2) -> np.ndar
     w_k/2)|`` and ``|sinc| <= min(1, 1/|x|)``.
     """
     law = check_law(law)
-    order = _check_order(order)
+    order = check_order(order)
     f = np.asarray(check_nonnegative("frequency", frequency), dtype=float)
     if law.n_segments == 0:
         return np.zeros(f.shape)
@@ -704,7 +704,7 @@ def spectrum_table(
         ``decay_exponent`` (int)
             The exponent of that asymptote.
     """
-    order = _check_order(order)
+    order = check_order(order)
     if isinstance(laws, Mapping):
         items = list(laws.items())
     elif isinstance(laws, Sequence) and not isinstance(laws, str):

@@ -128,7 +128,8 @@ def _size(nbytes: float) -> str:
     return f"{nbytes:.3g} {unit}"
 
 
-def _check_order(order: int) -> int:
+def check_order(order: int) -> int:
+    """A derivative order, checked: an integer in ``0..MAX_ORDER`` (position..snap)."""
     return check_integer("order", order, minimum=0, maximum=MAX_ORDER)
 
 
@@ -801,7 +802,7 @@ class Law:
 
     def final_state(self, order: int) -> float:
         """Value held from ``T_f`` on by the derivative of ``order``."""
-        order = _check_order(order)
+        order = check_order(order)
         return self.distance if order == 0 else 0.0
 
     def derivative_coeffs(self, order: int) -> np.ndarray:
@@ -812,7 +813,7 @@ class Law:
         contributes ``p! / (p - order)!`` times its coefficient. The harmonic term,
         if any, is not included.
         """
-        order = _check_order(order)
+        order = check_order(order)
         k = self.coeffs.shape[0]
         factors = np.array([math.perm(k - 1 - j, order) for j in range(k - order)], dtype=float)
         return self.coeffs[: max(k - order, 0)] * factors[:, None]
@@ -887,7 +888,7 @@ class Law:
             raise ParameterTypeError(
                 f"orders must be a sequence of integers in 0..{MAX_ORDER}, got {orders!r}"
             )
-        orders = [_check_order(o) for o in orders]
+        orders = [check_order(o) for o in orders]
         if isinstance(t, np.ndarray) and t.dtype.kind == "f":
             t = t.astype(float, copy=False)
             if not np.isfinite(t).all():
@@ -1116,7 +1117,7 @@ class Law:
         The left limit is each segment's own expression at the end of its exact
         duration, so a step is not blurred by evaluating just before a breakpoint.
         """
-        order = _check_order(order)
+        order = check_order(order)
         if self.n_segments == 0:
             return np.zeros(0), np.zeros(0)
         # left limits: each segment's own expression at the end of its exact duration

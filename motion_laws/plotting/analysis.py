@@ -64,11 +64,11 @@ def plot_spectrum(
     """
     from .. import frequency as freq
     from ..axis import mode_of
-    from ..law import _check_order
+    from ..law import check_order
 
     if not isinstance(laws, Mapping) or not laws:
         raise ParameterError(f"laws must be a non-empty mapping of names to laws, got {laws!r}")
-    order = _check_order(order)
+    order = check_order(order)
     check_choice("units", units, ("m", "mm"))
     scale = 1e3 if units == "mm" else 1.0
     if mode is not None:
