@@ -43,8 +43,10 @@ to rounding.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass
+from types import ModuleType
 from typing import TYPE_CHECKING, cast
 
 import numpy as np
@@ -72,6 +74,8 @@ __all__ = [
     "DEFAULT_MAX_SAMPLES",
     "DEFAULT_MAX_STATES",
     "DEFAULT_SAMPLES_PER_PERIOD",
+    "EXACT_PATH_VARIABLE",
+    "EXACT_PATHS",
     "RESPONSE_OUTPUTS",
     "Vibration",
     "residual_vibration",
@@ -100,6 +104,15 @@ DEFAULT_MAX_SAMPLES = 10_000_000
 #: (:func:`vibration_graph`, :func:`residual_vibration`): about 110 bytes each, so
 #: some two gigabytes.
 DEFAULT_MAX_STATES = 20_000_000
+
+#: Environment variable choosing the implementation of the exact path, read at
+#: each call: ``"numba"`` (the default) runs the compiled kernels of
+#: ``motion_laws._exact_kernel`` when numba is installed (the ``fast`` extra) and
+#: the numpy code otherwise; ``"numpy"`` always runs the numpy code. Both give
+#: the same numbers to rounding.
+EXACT_PATH_VARIABLE = "MOTION_LAWS_EXACT_PATH"
+#: The values :data:`EXACT_PATH_VARIABLE` takes.
+EXACT_PATHS = ("numba", "numpy")
 
 #: Bytes the exact path holds per (mode, segment) state, measured.
 _STATE_BYTES = 110
@@ -229,6 +242,86 @@ def _taylor_radius(degree: int) -> float:
     return max(
         (math.factorial(m) / _AMPLIFICATION) ** (1.0 / m) for m in range(1, degree + 2)
     )
+
+
+def _frozen(values: np.ndarray) -> np.ndarray:
+    """``values`` as a read-only C-contiguous float array (one type for the kernels)."""
+    if not (values.flags.c_contiguous and values.dtype == np.float64):
+        values = np.ascontiguousarray(values, dtype=float)
+    if values.flags.writeable:
+        values = values.view()
+        values.setflags(write=False)
+    return values
+
+
+#: :func:`_taylor_radius` of the degrees 0 .. 31, for the compiled path.
+_TAYLOR_RADII = _frozen(np.array([_taylor_radius(d) for d in range(32)]))
+#: The maxima search's constants, in the order ``_exact_kernel.exact_path`` reads them.
+_SEARCH = _frozen(np.array(
+    [_STEP_TOL, _GAIN_TOL, _MAX_STEPS, _CANDIDATE_BAND, _GRID_PER_PERIOD, _MIN_POINTS],
+    dtype=float,
+))
+
+
+def _kernel() -> ModuleType | None:
+    """The compiled kernels, or None for the numpy path (see :data:`EXACT_PATH_VARIABLE`)."""
+    choice = os.environ.get(EXACT_PATH_VARIABLE, "numba")
+    if choice == "numpy":
+        return None
+    if choice != "numba":
+        raise ParameterError(
+            f"the environment variable {EXACT_PATH_VARIABLE} must be one of "
+            f"{', '.join(map(repr, EXACT_PATHS))}, got {choice!r}"
+        )
+    try:
+        from . import _exact_kernel
+    except ImportError:  # numba is not installed: the numpy path
+        return None
+    return _exact_kernel
+
+
+def _compiled(
+    kernel: ModuleType, law: Law, omega: np.ndarray, zeta: np.ndarray, peaks: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(residual, during_motion, peak_error)`` of the members ``(omega, zeta)``
+    through the compiled kernel (the maxima zero unless ``peaks``)."""
+    n, m = omega.size, law.n_segments
+    residual, during, peak = np.empty(n), np.zeros(n), np.zeros(n)
+    kk = max(law.coeffs.shape[0] - 2, 1)
+    radii = (_TAYLOR_RADII[:kk] if kk <= _TAYLOR_RADII.size
+             else _frozen(np.array([_taylor_radius(d) for d in range(kk)])))
+    harmonic = law.harmonic
+    kernel.exact_path(
+        _frozen(cast(np.ndarray, law.durations)), _frozen(law.coeffs),
+        _frozen(np.zeros((3, m)) if harmonic is None else harmonic), harmonic is not None,
+        law.distance, _frozen(law.breaks), np.array(omega, dtype=float),
+        np.array(zeta, dtype=float), radii, peaks, _SEARCH, residual, during, peak,
+    )
+    return residual, during, peak
+
+
+def _grid_counts(h: np.ndarray, harm: np.ndarray | None, w_grid: float) -> list[int]:
+    """Grid points of each segment (lengths ``h``) for modes up to ``w_grid`` (rad/s):
+    at least ``_GRID_PER_PERIOD`` per period of the mode or of a faster harmonic."""
+    return [
+        max(_MIN_POINTS, math.ceil(h_i * (w_grid if harm is None else max(
+            w_grid, abs(float(harm[0, i])))) / (2 * math.pi) * _GRID_PER_PERIOD)) + 1
+        for i, h_i in enumerate(h)
+    ]
+
+
+def _member_groups(omega: np.ndarray) -> list[np.ndarray]:
+    """The members in groups of at most ``_GROUP``, by increasing ``omega``: each
+    group's grid is as fine as its fastest member needs."""
+    order = np.argsort(omega, kind="stable")
+    return [order[g : g + _GROUP] for g in range(0, order.size, _GROUP)]
+
+
+def _grid_size(law: Law, omega: np.ndarray) -> int:
+    """Grid values (points times members) that the maxima search of ``omega`` evaluates."""
+    h, _, harm = _acceleration(law)
+    return sum(cols.size * sum(_grid_counts(h, harm, float(omega[cols].max())))
+               for cols in _member_groups(omega))
 
 
 class _Response:
@@ -402,23 +495,12 @@ class _Response:
         return im / self.omega_d[cols, None]
 
     def _groups(self) -> list[np.ndarray]:
-        """The members in groups of at most ``_GROUP``, by increasing ``omega``: each
-        group's grid is as fine as its fastest member needs."""
-        order = np.argsort(self.omega, kind="stable")
-        return [order[g : g + _GROUP] for g in range(0, order.size, _GROUP)]
+        """The members in groups of at most ``_GROUP`` (:func:`_member_groups`)."""
+        return _member_groups(self.omega)
 
     def _counts(self, cols: np.ndarray) -> list[int]:
         """Grid points of each segment for the members ``cols``."""
-        w_grid = float(self.omega[cols].max())
-        return [
-            max(_MIN_POINTS, math.ceil(h * (w_grid if self.harm is None else max(
-                w_grid, abs(float(self.harm[0, i])))) / (2 * math.pi) * _GRID_PER_PERIOD)) + 1
-            for i, h in enumerate(self.h)
-        ]
-
-    def grid_size(self) -> int:
-        """Grid values (points times members) that :meth:`peaks` evaluates."""
-        return sum(cols.size * sum(self._counts(cols)) for cols in self._groups())
+        return _grid_counts(self.h, self.harm, float(self.omega[cols].max()))
 
     def peaks(self) -> tuple[np.ndarray, np.ndarray]:
         """``(during_motion, peak_error)``: ``max |eps - a/omega^2|`` and ``max |eps|``.
@@ -641,15 +723,26 @@ def _batches(counts: list[int], budget: int) -> list[list[tuple[int, int, int]]]
     return [batch for batch in batches if batch]
 
 
-def _check_grid(resp: _Response, limit: int, option: str, hint: str = "") -> None:
-    """Refuse a maxima search of more than ``limit`` grid values, naming ``option``."""
-    size = resp.grid_size()
+def _check_grid(law: Law, omega: np.ndarray, limit: int, option: str, hint: str = "") -> None:
+    """Refuse a maxima search of more than ``limit`` grid values, naming ``option``.
+
+    The sum of the grid counts is below ``T_f w 8 / (2 pi) + 6 m`` (``w`` the fastest
+    mode or harmonic): under the limit, that bound spares the exact count.
+    """
+    fastest = float(omega.max())
+    if law.harmonic is not None:
+        fastest = max(fastest, float(np.abs(law.harmonic[0]).max()))
+    bound = (1.001 * float(np.sum(cast(np.ndarray, law.durations))) * fastest / (2 * math.pi) * _GRID_PER_PERIOD
+             + (_MIN_POINTS + 2) * law.n_segments + 1) * omega.size
+    if bound < limit:
+        return
+    size = _grid_size(law, omega)
     if size > limit:
-        periods = float(resp.law.duration * resp.omega.max() / (2 * math.pi))
+        periods = float(law.duration * omega.max() / (2 * math.pi))
         advice = f"more than {option}={limit}; raise {option} to wait for it{hint}"
         raise ParameterError(
             f"the maxima during the move need {size:.3g} grid values ({periods:.3g} mode "
-            f"periods in the move, {resp.omega.size} mode(s)), {advice}"
+            f"periods in the move, {omega.size} mode(s)), {advice}"
         )
 
 
@@ -700,10 +793,15 @@ def vibration(
         return Vibration(0.0, 0.0, 0.0)
     max_grid_points = check_integer("max_grid_points", max_grid_points, minimum=1)
     omega, zeta = np.array([mode.omega_n]), np.array([mode.damping_ratio])
-    resp = _Response(law, omega, zeta)
-    _check_grid(resp, max_grid_points, "max_grid_points")
-    during, peak = resp.peaks()
-    return Vibration(float(resp.residual[0]), float(during[0]), float(peak[0]))
+    kernel = _kernel()
+    _check_grid(law, omega, max_grid_points, "max_grid_points")
+    if kernel is not None:
+        residual, during, peak = _compiled(kernel, law, omega, zeta, True)
+    else:
+        resp = _Response(law, omega, zeta)
+        residual = resp.residual
+        during, peak = resp.peaks()
+    return Vibration(float(residual[0]), float(during[0]), float(peak[0]))
 
 
 def settling_time(
@@ -795,7 +893,11 @@ def residual_vibration(
     if law.n_segments == 0 or f.size == 0:
         return np.zeros(f.shape)
     _check_states(law, f.size, max_states, "max_states")
-    return _Response(law, 2.0 * math.pi * f.ravel(), z.ravel()).residual.reshape(f.shape)
+    omega = 2.0 * math.pi * f.ravel()
+    kernel = _kernel()
+    if kernel is not None:
+        return _compiled(kernel, law, omega, z.ravel(), False)[0].reshape(f.shape)
+    return _Response(law, omega, z.ravel()).residual.reshape(f.shape)
 
 
 def damping_blocks(
@@ -880,11 +982,18 @@ def vibration_graph(
     _check_states(law, tau.size, max_states, "max_states")
     scale = abs(law.distance)
     omega = 2 * math.pi * tau / law.duration
-    resp = _Response(law, omega, zeta)
-    data = {"tau": tau, "damping_ratio": zeta, "residual": resp.residual / scale}
     if not residual_only:
-        _check_grid(resp, max_grid_points, "max_grid_points", ", or use residual_only=True")
-        during, peak = resp.peaks()
+        _check_grid(law, omega, max_grid_points, "max_grid_points", ", or use residual_only=True")
+    kernel = _kernel()
+    if kernel is not None:
+        residual, during, peak = _compiled(kernel, law, omega, zeta, not residual_only)
+    else:
+        resp = _Response(law, omega, zeta)
+        residual = resp.residual
+        if not residual_only:
+            during, peak = resp.peaks()
+    data = {"tau": tau, "damping_ratio": zeta, "residual": residual / scale}
+    if not residual_only:
         data["during_motion"] = during / scale
         data["peak_error"] = peak / scale
     return pd.DataFrame(data)

@@ -1,0 +1,393 @@
+"""The exact vibration path of :mod:`motion_laws.vibration`, compiled with numba.
+
+Imported only when the compiled path is selected (see
+:func:`motion_laws.vibration.vibration`): importing :mod:`motion_laws` never imports
+numba. :func:`exact_path` does, member by member, what the numpy path of
+:mod:`motion_laws.vibration` does batch by batch, with the same formulas and the
+same decisions (the Taylor and near-resonance cases, the grid of at least 8
+points per mode period, the candidate band, the safeguarded Newton polish), so
+the two agree to rounding; the tests hold them to 1e-12.
+
+The differences are of rounding only: each member's grid is as fine as its own
+mode needs (the numpy path shares one grid per group of members), the grid's
+decay ``exp(-lambda u_j)`` is always the product of two short tables, a member's
+Taylor series has as many terms as its own segments need, and a Newton
+candidate stops at its own convergence.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+__all__ = ["exact_path"]
+
+_jit = numba.njit(cache=True, error_model="numpy", nogil=True)
+#: The helpers allocate nothing: compiled without reference counting, a call does
+#: not count references to every array it takes (which costs more than their
+#: arithmetic).
+_helper = numba.njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
+
+#: Grid values held at once per member (memory stays bounded on long moves).
+_RUN = 4096
+#: Grid points between two exponentials (the others are powers of the step).
+_BLOCK = 32
+_EPS = 2.220446049250313e-16
+
+
+@_helper
+def _taylor_terms(x: float) -> int:
+    """Smallest ``M`` with ``x^M / M! < eps / 8`` (as ``vibration._taylor_terms``)."""
+    term, m = 1.0, 0
+    while term >= _EPS / 8:
+        m += 1
+        term *= x / m
+    return m
+
+
+@_helper
+def _expm1(z: complex) -> complex:
+    """Complex ``exp(z) - 1`` as ``numpy.expm1`` computes it."""
+    x, y = z.real, z.imag
+    s = math.sin(0.5 * y)
+    return complex(math.expm1(x) * math.cos(y) - 2.0 * s * s, math.exp(x) * math.sin(y))
+
+
+@_helper
+def _phi_exact(z: complex) -> complex:
+    """``expm1(z) / z``, 1 at 0 (``vibration._phi``)."""
+    if z == 0:
+        return 1.0 + 0.0j
+    return _expm1(z) / z
+
+
+@_helper
+def _state(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has_harm, w, f,
+           g1, g2):
+    """``q`` on segment ``i`` at local time ``u`` (``_Points.state``)."""
+    if not special[i]:
+        q = r[i, kk - 1]
+        for j in range(kk - 2, -1, -1):
+            q = q * u + r[i, j]
+        q = np.exp(-lam * u) * c[i] + q
+        if has_harm:
+            e = np.exp(1j * (w[i] * u))
+            q = q + g1[i] * e + g2[i] * e.conjugate()
+        return q
+    # _Response._q_careful
+    decay = np.exp(-lam * u)
+    rp = 0.0j
+    for j in range(kk - 1, -1, -1):
+        rp = rp * u + r[i, j]
+    value = decay * (starts[i] - r[i, 0]) + rp
+    if taylor[i]:
+        series = 0.0j
+        for j in range(nterms, -1, -1):
+            series = series * u + tcoef[i, j]
+        value = series
+    if has_harm:
+        fi = f[i]
+        value = value + decay * u * (
+            fi * _phi_exact((lam + 1j * w[i]) * u)
+            + fi.conjugate() * _phi_exact((lam - 1j * w[i]) * u)
+        )
+    return value
+
+
+@_helper
+def _accel3(poly, i, kk, u, has_harm, w, ac, as_):
+    """The acceleration and its first two derivatives (``_acceleration_at``)."""
+    a0, a1, a2 = 0.0, 0.0, 0.0
+    for j in range(kk - 1, -1, -1):
+        a0 = a0 * u + poly[i, j]
+    for j in range(kk - 1, 0, -1):
+        a1 = a1 * u + poly[i, j] * j
+    for j in range(kk - 1, 1, -1):
+        a2 = a2 * u + poly[i, j] * (j * (j - 1))
+    if has_harm:
+        wi = w[i]
+        cw, sw = math.cos(wi * u), math.sin(wi * u)
+        a0 = a0 + (ac[i] * cw + as_[i] * sw)
+        a1 = a1 + wi * (ac[i] * (-sw) + as_[i] * cw)
+        a2 = a2 + wi**2 * (ac[i] * (-cw) + as_[i] * (-sw))
+    return a0, a1, a2
+
+
+@_jit
+def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, radii,
+               want_peaks, params, residual, during, peak):
+    """The exact path of one law for the members ``(omega[c], zeta[c])``.
+
+    ``h`` the exact segment durations, ``coeffs`` the position coefficients
+    ``(k, m)`` highest power first, ``harmonic`` ``(3, m)`` per segment
+    ``(W, hc, hs)`` (read only if ``has_harm``), ``breaks`` the breakpoints,
+    ``radii[d]`` the Taylor radius of a degree-``d`` forcing, ``params`` the
+    constants of the maxima search (step and gain tolerances, most Newton steps,
+    candidate band, grid points per period, fewest grid intervals). Fills
+    ``residual[c]`` (m) and, if ``want_peaks``, ``during[c]`` and ``peak[c]``.
+    """
+    step_tol, gain_tol, max_steps, band = params[0], params[1], int(params[2]), params[3]
+    per_period, min_points = params[4], int(params[5])
+    m = h.size
+    k = coeffs.shape[0]
+    kk = max(k - 2, 1)
+    # the law's acceleration: ascending coefficients, harmonic (W, ac, as)
+    poly = np.zeros((m, kk))
+    if k > 2:
+        for i in range(m):
+            for p in range(k - 2):
+                power = p + 2
+                poly[i, p] = coeffs[k - 1 - power, i] * float(power * (power - 1))
+    w = np.zeros(m)
+    ac = np.zeros(m)
+    as_ = np.zeros(m)
+    f = np.zeros(m, dtype=np.complex128)
+    if has_harm:
+        for i in range(m):
+            wi = harmonic[0, i]
+            w[i] = wi
+            ac[i] = -wi * wi * harmonic[1, i]
+            as_[i] = -wi * wi * harmonic[2, i]
+            f[i] = 0.5 * (ac[i] - 1j * as_[i])
+    # degree of each segment's forcing (-1: none)
+    degree = np.full(m, -1)
+    for i in range(m):
+        for p in range(kk):
+            if poly[i, p] != 0:
+                degree[i] = p
+    # jumps (dx, dv) at the breakpoints, as Law.jumps, and their scale
+    jumps = np.zeros((2, m + 1))
+    scale = np.zeros(2)
+    for order in range(2):
+        before = 0.0
+        for i in range(m + 1):
+            if i < m:
+                left = 0.0
+                for j in range(k - order):
+                    power = k - 1 - j
+                    factor = 1.0
+                    for t in range(order):
+                        factor *= power - t
+                    left = left * h[i] + coeffs[j, i] * factor
+                right = coeffs[k - 1 - order, i] if k > order else 0.0
+                if has_harm:
+                    wi, hc, hs = harmonic[0, i], harmonic[1, i], harmonic[2, i]
+                    ph = order * math.pi / 2
+                    left = left + wi**order * (hc * math.cos(wi * h[i] + ph)
+                                               + hs * math.sin(wi * h[i] + ph))
+                    right = right + wi**order * (hc * math.cos(ph) + hs * math.sin(ph))
+                after = right
+            else:
+                after = distance if order == 0 else 0.0
+                left = 0.0
+            jumps[order, i] = after - before
+            scale[order] = max(scale[order], abs(after - before))
+            before = left
+        # the law's values at its breakpoints (the segment starting there)
+        for i in range(m + 1):
+            j = np.searchsorted(breaks, breaks[i], side="right") - 1
+            if j >= m:
+                value = distance if order == 0 else 0.0
+            else:
+                value = coeffs[k - 1 - order, j] if k > order else 0.0
+                if has_harm:
+                    if order == 0:
+                        value = value + harmonic[1, j]
+                    else:
+                        value = value + harmonic[0, j] * harmonic[2, j]
+            scale[order] = max(scale[order], abs(value))
+    for order in range(2):
+        for i in range(m + 1):
+            if abs(jumps[order, i]) <= 1e-12 * scale[order]:
+                jumps[order, i] = 0.0
+    # work arrays, reused member after member
+    r = np.zeros((m, kk), dtype=np.complex128)
+    g1 = np.zeros(m, dtype=np.complex128)
+    g2 = np.zeros(m, dtype=np.complex128)
+    c = np.zeros(m, dtype=np.complex128)
+    starts = np.zeros(m, dtype=np.complex128)
+    taylor = np.zeros(m, dtype=np.bool_)
+    special = np.zeros(m, dtype=np.bool_)
+    top = 0.0
+    for d in range(kk):
+        top = max(top, radii[d])
+    most = kk + _taylor_terms(top) + 1
+    tcoef = np.zeros((m, most + 1), dtype=np.complex128)
+    counts = np.zeros(m, dtype=np.int64)
+    ay = np.empty((2, _RUN + 2))
+    two_pi = 2 * math.pi
+    for col in range(omega.size):
+        om, ze = omega[col], zeta[col]
+        wd = om * math.sqrt(1.0 - ze * ze)
+        lam = complex(ze * om, -wd)
+        alam = abs(lam)
+        xmax = -1.0
+        for i in range(m):
+            nxt = 0.0j
+            for j in range(kk - 1, -1, -1):
+                nxt = (poly[i, j] - (j + 1) * nxt) / lam
+                r[i, j] = nxt
+            x = alam * h[i]
+            taylor[i] = degree[i] >= 0 and x < radii[max(degree[i], 0)]
+            if taylor[i]:
+                xmax = max(xmax, x)
+            g1[i] = 0.0
+            g2[i] = 0.0
+            resonant = False
+            if has_harm and f[i] != 0:
+                z1, z2 = lam + 1j * w[i], lam - 1j * w[i]
+                resonant = min(abs(z1), abs(z2)) * h[i] < 1.0
+                if not resonant:
+                    g1[i] = f[i] / z1
+                    g2[i] = f[i].conjugate() / z2
+            special[i] = taylor[i] or resonant
+        nterms = kk + _taylor_terms(xmax) if xmax >= 0 else 0
+        q = 0.0j
+        for i in range(m):
+            if jumps[0, i] != 0.0 or jumps[1, i] != 0.0:
+                q = q + (jumps[1, i] - lam * jumps[0, i])
+            starts[i] = q
+            c[i] = q - r[i, 0] - g1[i] - g2[i]
+            if taylor[i]:
+                tcoef[i, 0] = q
+                for j in range(nterms):
+                    p = poly[i, j] if j < kk else 0.0
+                    tcoef[i, j + 1] = (p - lam * tcoef[i, j]) / (j + 1)
+            q = _state(i, h[i], lam, c, r, kk, special, taylor, tcoef, nterms, starts,
+                       has_harm, w, f, g1, g2)
+        if jumps[0, m] != 0.0 or jumps[1, m] != 0.0:
+            q = q + (jumps[1, m] - lam * jumps[0, m])
+        residual[col] = abs(q) / wd
+        if not want_peaks:
+            continue
+        # the maxima during the move: grid, candidates, safeguarded Newton polish
+        w2 = om**2
+        removed = 1.0 / om**2
+        best0, best1 = 0.0, 0.0
+        for i in range(m):
+            fastest = om if not has_harm else max(om, abs(w[i]))
+            counts[i] = max(min_points, math.ceil(h[i] * fastest / two_pi * per_period)) + 1
+        for i in range(m):
+            count = counts[i]
+            delta = h[i] / (count - 1)
+            ci = c[i]
+            for a in range(0, count, _RUN):
+                b = min(count, a + _RUN)
+                lo_j, hi_j = max(a - 1, 0), min(b + 1, count)
+                size = hi_j - lo_j
+                # exp(-lambda u_j) and exp(jW u_j): one exponential every _BLOCK points,
+                # powers of the step between (at most _BLOCK roundings)
+                step = np.exp(-lam * delta)
+                wstep = np.exp(1j * (w[i] * delta)) if has_harm else 0j
+                decay, wave = 0j, 0j
+                for jj in range(lo_j, hi_j):
+                    u = jj * delta
+                    if (jj - lo_j) % _BLOCK == 0:
+                        decay = np.exp(-lam * u)
+                        if has_harm:
+                            wave = np.exp(1j * (w[i] * u))
+                    else:
+                        decay = decay * step
+                        wave = wave * wstep
+                    if special[i]:
+                        im = _state(i, u, lam, c, r, kk, special, taylor, tcoef, nterms,
+                                    starts, has_harm, w, f, g1, g2).imag
+                    else:
+                        im = ci.real * decay.imag + ci.imag * decay.real
+                        rp = r[i, kk - 1].imag
+                        for j in range(kk - 2, -1, -1):
+                            rp = rp * u + r[i, j].imag
+                        im = im + rp
+                        if has_harm:
+                            im = (im + (g1[i].imag + g2[i].imag) * wave.real
+                                  + (g1[i].real - g2[i].real) * wave.imag)
+                    acc = 0.0
+                    for j in range(kk - 1, -1, -1):
+                        acc = acc * u + poly[i, j]
+                    if has_harm:
+                        acc = acc + (ac[i] * wave.real + as_[i] * wave.imag)
+                    eps = im / wd
+                    ay[0, jj - lo_j] = abs(eps - acc / w2)
+                    ay[1, jj - lo_j] = abs(eps)
+                for t in range(size):
+                    best0 = max(best0, ay[0, t])
+                    best1 = max(best1, ay[1, t])
+                # candidates: local maxima within the segment, in the band of the best
+                for kind in range(2):
+                    bound = band * (best0 if kind == 0 else best1)
+                    for jj in range(a, b):
+                        t = jj - lo_j
+                        mid = ay[kind, t]
+                        if mid < bound:
+                            continue
+                        left, right = jj > 0, jj < count - 1
+                        if left and mid < ay[kind, t - 1]:
+                            continue
+                        if right and mid < ay[kind, t + 1]:
+                            continue
+                        lo_v = ay[kind, t - 1] if left else mid
+                        hi_v = ay[kind, t + 1] if right else mid
+                        uj = jj * delta
+                        shift = 0.0
+                        if left and right and hi_v + lo_v - 2 * mid < 0:
+                            phase = wd * delta
+                            shift = math.atan2(0.5 * (hi_v - lo_v) / math.sin(phase),
+                                               0.5 * (hi_v + lo_v - 2 * mid)
+                                               / (math.cos(phase) - 1.0)) / phase
+                        start = uj + min(max(shift, -1.0), 1.0) * delta
+                        blo = uj - delta if left else uj
+                        bhi = uj + delta if right else uj
+                        value = _polish(i, start, blo, bhi, kind, lam, wd, removed, c, r, kk,
+                                        special, taylor, tcoef, nterms, starts, has_harm, w,
+                                        f, g1, g2, poly, ac, as_, h[i], step_tol, gain_tol,
+                                        max_steps)
+                        if kind == 0:
+                            best0 = max(best0, value)
+                        else:
+                            best1 = max(best1, value)
+        during[col] = best0
+        peak[col] = best1
+
+
+@_helper
+def _polish(i, u, lo, hi, kind, lam, wd, removed, c, r, kk, special, taylor, tcoef, nterms,
+            starts, has_harm, w, f, g1, g2, poly, ac, as_, hi_end, step_tol, gain_tol,
+            max_steps):
+    """Largest ``|y|`` along safeguarded Newton iterates in ``[lo, hi]`` (``_polish``)."""
+    lo = min(max(lo, 0.0), hi_end)
+    hi = min(max(hi, 0.0), hi_end)
+    u = min(max(u, lo), hi)
+    tol = step_tol * (hi - lo)
+    m_rem = removed if kind == 0 else 0.0
+    value = 0.0
+    for _ in range(max_steps):
+        q = _state(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has_harm, w,
+                   f, g1, g2)
+        a0, a1, a2 = _accel3(poly, i, kk, u, has_harm, w, ac, as_)
+        lq = lam * q
+        y = q.imag / wd - m_rem * a0
+        dy = -lq.imag / wd - m_rem * a1
+        d2y = (lam * lq).imag / wd + a0 - m_rem * a2
+        value = max(value, abs(y))
+        sy = np.sign(y)
+        up = sy * dy
+        if up > 0:
+            lo = u
+        elif up < 0:
+            hi = u
+        newton = u - dy / d2y
+        good = (sy * d2y < 0) and (newton >= lo) and (newton <= hi)
+        if good:
+            nxt = newton
+        elif up > 0:
+            nxt = 0.5 * (u + hi)
+        else:
+            nxt = 0.5 * (lo + u)
+        gain = 0.5 * abs(dy * (nxt - u))
+        moving = (up != 0) and (abs(nxt - u) > tol) and not (good and gain <= gain_tol * abs(y))
+        if not moving:
+            break
+        u = nxt
+    return value
