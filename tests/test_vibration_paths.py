@@ -1,0 +1,179 @@
+"""The compiled exact path (numba) against the numpy one: the same numbers to 1e-12.
+
+:data:`motion_laws.vibration.EXACT_PATH_VARIABLE` chooses the implementation at each
+call; each case here is computed twice, once per path, and compared. A value is held to
+``1e-12`` of its own scale: the largest ``peak_error`` of the same law and mode set
+(the size of the vibration there), so that a residual that cancels to rounding (a
+tuned or shaped law) is compared at the size of the terms that cancel.
+
+The cases span the registry laws from micrometres to metres with seeded random limits,
+tuned and shaped laws, laws whose position or velocity jumps (setpoint streams held or
+interpolated linearly), harmonic laws at and near resonance, modes from far slower
+than the move (every segment in the Taylor branch) to far faster, damped and undamped.
+``MOTION_LAWS_SWEEP_SIZE`` sets the number of random laws (default 24).
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import motion_laws as ml
+from motion_laws import export, shapers, tuning
+from motion_laws.vibration import EXACT_PATH_VARIABLE
+
+pytest.importorskip("numba")
+
+SWEEP_SIZE = int(os.environ.get("MOTION_LAWS_SWEEP_SIZE", "24"))
+RTOL = 1e-12
+#: tau = T_f / T_n from a mode far slower than the move (Taylor branch) to far faster.
+TAU = np.concatenate([np.geomspace(1e-4, 0.5, 7), np.linspace(0.5, 12.0, 23),
+                      [37.3, 101.0]])
+ZETA = (0.0, 0.05, 0.6)
+
+
+def both_paths(monkeypatch, fn):
+    """``fn()`` on the numpy path, then on the compiled one."""
+    out = []
+    for path in ("numpy", "numba"):
+        monkeypatch.setenv(EXACT_PATH_VARIABLE, path)
+        out.append(fn())
+    monkeypatch.delenv(EXACT_PATH_VARIABLE)
+    return out
+
+
+def eps_bound(law, omega, zeta):
+    """``(int |a| + sum |dv| + |lambda| sum |dx|) / omega_d`` (m), a bound of ``|eps|``."""
+    t = np.linspace(0.0, law.duration, 20001)[:-1]
+    total = np.abs(law.evaluate(t, 2)).mean() * law.duration
+    dx, dv = np.abs(law.jumps(0)[1]).sum(), np.abs(law.jumps(1)[1]).sum()
+    return (total + dv + omega * dx) / (omega * np.sqrt(1 - zeta**2))
+
+
+def assert_same_graph(old, new, what, law):
+    omega = 2 * np.pi * old["tau"].to_numpy() / law.duration
+    bound = eps_bound(law, omega, old["damping_ratio"].to_numpy()) / abs(law.distance)
+    scale = np.maximum(float(old["peak_error"].max()), bound)
+    for key in ("residual", "during_motion", "peak_error"):
+        a, b = old[key].to_numpy(), new[key].to_numpy()
+        err = np.abs(a - b) / (RTOL * np.maximum(np.abs(a), scale))
+        assert err.max() <= 1.0, (what, key, int(err.argmax()), a[err.argmax()], b[err.argmax()])
+
+
+def check_law(monkeypatch, law, what, tau=TAU):
+    for zeta in ZETA:
+        old, new = both_paths(monkeypatch, lambda z=zeta: ml.vibration_graph(law, tau, z))
+        assert_same_graph(old, new, (what, zeta), law)
+
+
+def random_laws(seed: int, n: int):
+    """Registry laws with log-uniform distances 1e-6..1 m and limits over decades."""
+    rng = np.random.default_rng(seed)
+    names = list(ml.LAWS)
+    for k in range(n):
+        name = names[k % len(names)]
+        spec = ml.LAWS[name]
+        distance = float(10 ** rng.uniform(-6, 0)) * (1 if k % 2 else -1)
+        pool = {"a_max": 10 ** rng.uniform(-1, 2), "j_max": 10 ** rng.uniform(0, 4),
+                "s_max": 10 ** rng.uniform(1, 6), "v_max": 10 ** rng.uniform(-2, 1)}
+        limits = {key: pool[key] for key in spec.limits}
+        v_max = pool["v_max"] if k % 3 else None
+        yield f"{name}#{k}", spec.function(distance, v_max=v_max, **limits)
+
+
+@pytest.mark.parametrize("name", list(ml.LAWS))
+def test_registry_laws_at_the_bench(monkeypatch, name):
+    check_law(monkeypatch, ml.bench_laws()[name], name)
+
+
+def test_random_registry_laws_from_micrometres_to_metres(monkeypatch):
+    for what, law in random_laws(20261215, SWEEP_SIZE):
+        check_law(monkeypatch, law, what, tau=TAU[::3])
+
+
+def test_tuned_and_shaped_laws(monkeypatch):
+    mode = ml.FlexibleMode(ml.BENCH.frequency, 0.05)
+    laws = {
+        "tuned_jerk": tuning.tuned_jerk_limited(0.005, mode, a_max=20.0),
+        "tuned_jerk_long": tuning.tuned_jerk_limited(0.2, mode, a_max=20.0, v_max=1.667),
+        "tuned_snap": tuning.tuned_snap_limited(0.05, mode, a_max=20.0),
+        "zvd": tuning.shape(ml.bench_laws()["jerk_limited"], shapers.zvd(12.1, 0.05)),
+        "ei_sine": tuning.shape(ml.bench_laws()["sine_acceleration"], shapers.ei(9.0, 0.02)),
+    }
+    for what, law in laws.items():
+        check_law(monkeypatch, law, what)
+        # on its own mode, where the residual cancels to rounding
+        old, new = both_paths(monkeypatch, lambda law=law: ml.vibration(law, mode))
+        scale = old.peak_error
+        for key in ("residual", "during_motion", "peak_error"):
+            assert abs(getattr(old, key) - getattr(new, key)) <= RTOL * scale, (what, key)
+
+
+@pytest.mark.parametrize("interpolation", ["hold", "linear", "cubic"])
+def test_setpoint_streams_with_jumps(monkeypatch, interpolation):
+    law = ml.bench_laws()["jerk_limited"]
+    for cycle, scale in ((2e-3, 1.0), (1e-2, 1e-5)):
+        t = np.arange(int(np.ceil(law.duration / cycle)) + 1) * cycle
+        x = law.evaluate(t) * scale
+        v = law.evaluate(t, 1) * scale
+        stream = export.executed_law(x, cycle, velocities=v, interpolation=interpolation)
+        check_law(monkeypatch, stream, (interpolation, cycle), tau=TAU[::2])
+
+
+@pytest.mark.parametrize("name", ["sine_acceleration", "sine_squared_acceleration"])
+def test_harmonic_laws_at_and_near_resonance(monkeypatch, name):
+    law = ml.bench_laws()[name]
+    w = float(np.abs(law.harmonic[0]).max())
+    tau_res = w * law.duration / (2 * np.pi)
+    tau = tau_res * np.array([1.0, 1 - 1e-9, 1 + 1e-6, 1 - 1e-3, 1.01, 0.5, 2.0])
+    check_law(monkeypatch, law, name, tau=tau)
+
+
+def test_vibration_and_residual_vibration(monkeypatch):
+    rng = np.random.default_rng(7)
+    for what, law in random_laws(99, 14):
+        freq = 10 ** rng.uniform(-1, 3, 5)
+        zeta = rng.choice([0.0, 0.02, 0.3], 5)
+        old, new = both_paths(
+            monkeypatch, lambda law=law, f=freq, z=zeta: ml.residual_vibration(law, f, z))
+        scale = eps_bound(law, 2 * np.pi * freq, zeta)
+        assert np.all(np.abs(old - new) <= RTOL * np.maximum(old, scale)), what
+        for f, z in zip(freq[:2], zeta[:2], strict=True):
+            mode = ml.FlexibleMode(float(f), float(z))
+            a, b = both_paths(monkeypatch, lambda law=law, mode=mode: ml.vibration(law, mode))
+            for key in ("residual", "during_motion", "peak_error"):
+                assert abs(getattr(a, key) - getattr(b, key)) <= RTOL * a.peak_error, (
+                    what, f, z, key)
+
+
+def test_both_paths_refuse_the_same_grids(monkeypatch):
+    law = ml.bench_laws()["jerk_limited"]
+    mode = ml.FlexibleMode(1000.0)
+    for path in ("numpy", "numba"):
+        monkeypatch.setenv(EXACT_PATH_VARIABLE, path)
+        with pytest.raises(ml.ParameterError, match="max_grid_points=1000"):
+            ml.vibration(law, mode, max_grid_points=1000)
+        # the documented count (8 points a period, 4 intervals a segment, ends
+        # included): at the limit it passes on both, one below it is refused
+        size = sum(max(4, int(np.ceil(h * 12.1 * 8))) + 1 for h in law.durations)
+        ml.vibration(law, ml.FlexibleMode(12.1), max_grid_points=size)
+        with pytest.raises(ml.ParameterError, match=f"max_grid_points={size - 1}"):
+            ml.vibration(law, ml.FlexibleMode(12.1), max_grid_points=size - 1)
+
+
+def test_an_unknown_path_is_refused(monkeypatch):
+    monkeypatch.setenv(EXACT_PATH_VARIABLE, "fortran")
+    law = ml.bench_laws()["jerk_limited"]
+    with pytest.raises(ml.ParameterError, match=r"MOTION_LAWS_EXACT_PATH .*'numba', 'numpy'"):
+        ml.vibration(law, ml.FlexibleMode(12.1))
+
+
+def test_importing_the_package_and_the_command_line_does_not_import_numba():
+    code = "import sys, motion_laws, motion_laws.cli; print('numba' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "False"
