@@ -1,4 +1,4 @@
-"""Speed of the exact vibration path against ``control.forced_response`` (issue 3).
+"""Speed of the exact vibration path against ``control.forced_response`` (issues 3, 14).
 
 Every assertion is a ratio of two timings taken in the same run, interleaved and
 each the best of several repeats, so a loaded or slow machine slows both alike;
@@ -14,6 +14,11 @@ The simulated baseline is the least work that gives the same numbers: for each
 sample at or after ``T_f`` (no settling tail), passed through
 ``forced_response``, and the measures are read off the samples (the residual
 from the state at ``T_f``, as ``tests/test_vibration.py`` does).
+
+Each benchmark runs on both implementations of the exact path
+(:data:`motion_laws.vibration.EXACT_PATH_VARIABLE`): the compiled kernels (numba,
+the ``fast`` extra; skipped without it) and the numpy code, each against its own
+threshold.
 
 ``forced_response`` spends most of its time in ``scipy.linalg.expm``, whose
 BLAS threads make it several times slower on a loaded machine; the ratios are
@@ -42,6 +47,7 @@ from motion_laws import (
     vibration,
     vibration_graph,
 )
+from motion_laws.vibration import EXACT_PATH_VARIABLE, EXACT_PATHS
 
 TAU = np.linspace(0.5, 10.0, 1000)
 #: The baseline is timed on 10 tau per law spread over the range, and scaled.
@@ -50,6 +56,17 @@ SCALE = TAU.size / SUBSET.size
 SAMPLES = 50
 MODE = FlexibleMode(BENCH.frequency)
 BENCH_LAWS = bench_laws()
+#: Required ratios per path: (one call, graph with both curves, residual-only graph).
+REQUIRED = {"numba": (50.0, 300.0, 1000.0), "numpy": (2.0, 100.0, 1000.0)}
+
+
+@pytest.fixture(params=EXACT_PATHS)
+def path(request, monkeypatch) -> str:
+    """The implementation of the exact path under test."""
+    if request.param == "numba":
+        pytest.importorskip("numba")
+    monkeypatch.setenv(EXACT_PATH_VARIABLE, request.param)
+    return request.param
 
 
 def interleaved(fns: dict[str, Callable[[], object]], repeat: int) -> dict[str, list[float]]:
@@ -111,10 +128,11 @@ def test_baseline_measures_the_same_thing():
             np.testing.assert_allclose(s[:, j], g[key], rtol=0, atol=0.1 * scale.max())
 
 
-@pytest.mark.parametrize(("residual_only", "required"), [(False, 100.0), (True, 1000.0)],
-                         ids=["both_curves", "residual_only"])
-def test_vibration_graph_speed(benchmark, residual_only, required):
-    """1000 tau x 7 laws: exact path >= 100x (both curves), >= 1000x (residual only)."""
+@pytest.mark.parametrize("residual_only", [False, True], ids=["both_curves", "residual_only"])
+def test_vibration_graph_speed(benchmark, path, residual_only):
+    """1000 tau x 7 laws: exact path >= 300x (both curves; numpy 100x), >= 1000x
+    (residual only) the ``forced_response`` loop."""
+    required = REQUIRED[path][2 if residual_only else 1]
     result = benchmark(exact_graph, TAU, residual_only=residual_only)
     assert len(result) == len(BENCH_LAWS)
     assert all(len(g) == TAU.size for g in result)
@@ -127,7 +145,7 @@ def test_vibration_graph_speed(benchmark, residual_only, required):
     benchmark.extra_info.update(
         {"exact_s": exact, "simulated_s": simulated, "ratio": ratio, "required": required}
     )
-    print(f"\nvibration graph ({'residual' if residual_only else 'both curves'}): "
+    print(f"\nvibration graph ({'residual' if residual_only else 'both curves'}, {path}): "
           f"exact {exact}, forced_response loop (scaled x{SCALE:g}) {simulated}, "
           f"ratio {ratio:.0f} (required {required:g})")
     assert ratio >= required
@@ -143,11 +161,12 @@ def one_forced_response(law, mode: FlexibleMode) -> Callable[[], object]:
 
 @pytest.mark.parametrize("zeta", [0.0, 0.05])
 @pytest.mark.parametrize("name", list(LAWS))
-def test_vibration_call_speed(benchmark, name, zeta):
-    """One ``vibration(law, mode)`` (bench law and mode): at least twice as fast
-    as one ``forced_response`` of the same move at the default 200 points per
-    period (itself about 2 ms), i.e. under about a millisecond; the medians and
-    the worst case are reported."""
+def test_vibration_call_speed(benchmark, path, name, zeta):
+    """One ``vibration(law, mode)`` (bench law and mode): at least 50 times as fast
+    (numpy path: twice) as one ``forced_response`` of the same move at the default
+    200 points per period (itself about 2 ms), i.e. under about 40 us; the
+    medians and the worst case are reported."""
+    required = REQUIRED[path][0]
     law = BENCH_LAWS[name]
     mode = FlexibleMode(BENCH.frequency, zeta)
     result = benchmark(vibration, law, mode)
@@ -161,8 +180,9 @@ def test_vibration_call_speed(benchmark, name, zeta):
     v = summary(times["vibration"], 1.0 / calls)
     f = summary(times["forced_response"], 5.0 / calls)
     ratio = f["median"] / v["median"]
-    benchmark.extra_info.update({"vibration_s": v, "forced_response_s": f, "ratio": ratio})
-    print(f"\nvibration({name}, zeta={zeta}): median {v['median'] * 1e3:.3f} ms "
+    benchmark.extra_info.update(
+        {"vibration_s": v, "forced_response_s": f, "ratio": ratio, "required": required})
+    print(f"\nvibration({name}, zeta={zeta}, {path}): median {v['median'] * 1e3:.3f} ms "
           f"(worst {v['worst'] * 1e3:.3f} ms); one forced_response median "
-          f"{f['median'] * 1e3:.3f} ms; ratio {ratio:.1f}")
-    assert ratio >= 2.0
+          f"{f['median'] * 1e3:.3f} ms; ratio {ratio:.1f} (required {required:g})")
+    assert ratio >= required

@@ -18,17 +18,21 @@ candidate stops at its own convergence.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numba
 import numpy as np
 
 __all__ = ["exact_path"]
 
-_jit = numba.njit(cache=True, error_model="numpy", nogil=True)
-#: The helpers allocate nothing: compiled without reference counting, a call does
-#: not count references to every array it takes (which costs more than their
-#: arithmetic).
-_helper = numba.njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
+#: ``error_model="numpy"``: a division by zero gives inf or nan, as in numpy, and
+#: the kernels are compiled once, cached beside this file (``cache=True``).
+_OPTIONS: dict[str, Any] = {"cache": True, "error_model": "numpy", "nogil": True}
+_jit = numba.njit(**_OPTIONS)
+#: The helpers allocate nothing, so they are compiled without reference counting
+#: (numba's ``_nrt=False``): a call then does not count references to each array it
+#: takes, which costs several times their arithmetic (measured with numba 0.68).
+_helper = numba.njit(**_OPTIONS, _nrt=False)  # type: ignore[call-overload]
 
 #: Grid values held at once per member (memory stays bounded on long moves).
 _RUN = 4096
@@ -129,7 +133,7 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
     ``residual[c]`` (m) and, if ``want_peaks``, ``during[c]`` and ``peak[c]``.
     """
     step_tol, gain_tol, max_steps, band = params[0], params[1], int(params[2]), params[3]
-    per_period, min_points = params[4], int(params[5])
+    per_period, min_points, prune = params[4], int(params[5]), params[6]
     m = h.size
     k = coeffs.shape[0]
     kk = max(k - 2, 1)
@@ -217,6 +221,10 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
     tcoef = np.zeros((m, most + 1), dtype=np.complex128)
     counts = np.zeros(m, dtype=np.int64)
     ay = np.empty((2, _RUN + 2))
+    cand = np.empty((2, _RUN + 2))  # grid index and value of each candidate of a run
+    scratch = np.empty(kk)
+    smooth = np.empty((2, kk))
+    wave_part = np.zeros((2, 3))
     two_pi = 2 * math.pi
     for col in range(omega.size):
         om, ze = omega[col], zeta[col]
@@ -315,8 +323,23 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                     best0 = max(best0, ay[0, t])
                     best1 = max(best1, ay[1, t])
                 # candidates: local maxima within the segment, in the band of the best
+                phase = wd * delta
+                sin_phase, cos_phase = math.sin(phase), math.cos(phase) - 1.0
+                # the fast form's smooth part S(u) of each measure, for the bounds
+                for j in range(kk):
+                    smooth[0, j] = r[i, j].imag / wd - removed * poly[i, j]
+                    smooth[1, j] = r[i, j].imag / wd
+                if has_harm:
+                    for kind in range(2):
+                        m_rem = removed if kind == 0 else 0.0
+                        wave_part[kind, 0] = (g1[i].imag + g2[i].imag) / wd - m_rem * ac[i]
+                        wave_part[kind, 1] = (g1[i].real - g2[i].real) / wd - m_rem * as_[i]
+                        wave_part[kind, 2] = abs(w[i]) * math.hypot(wave_part[kind, 0],
+                                                                    wave_part[kind, 1])
+                swing = abs(ci) / wd
                 for kind in range(2):
                     bound = band * (best0 if kind == 0 else best1)
+                    n_cand, top = 0, -1
                     for jj in range(a, b):
                         t = jj - lo_j
                         mid = ay[kind, t]
@@ -327,18 +350,37 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                             continue
                         if right and mid < ay[kind, t + 1]:
                             continue
-                        lo_v = ay[kind, t - 1] if left else mid
-                        hi_v = ay[kind, t + 1] if right else mid
+                        cand[0, n_cand] = jj
+                        if top < 0 or mid > cand[1, top]:
+                            top = n_cand
+                        cand[1, n_cand] = mid
+                        n_cand += 1
+                    # the highest grid maximum first, then the others in order; each
+                    # is polished unless its bound says it cannot raise the maximum
+                    for e in range(-1, n_cand):
+                        if e == top or (e < 0 and top < 0):
+                            continue
+                        ce = top if e < 0 else e
+                        jj = int(cand[0, ce])
+                        t = jj - lo_j
+                        left, right = jj > 0, jj < count - 1
                         uj = jj * delta
-                        shift = 0.0
-                        if left and right and hi_v + lo_v - 2 * mid < 0:
-                            phase = wd * delta
-                            shift = math.atan2(0.5 * (hi_v - lo_v) / math.sin(phase),
-                                               0.5 * (hi_v + lo_v - 2 * mid)
-                                               / (math.cos(phase) - 1.0)) / phase
-                        start = uj + min(max(shift, -1.0), 1.0) * delta
                         blo = uj - delta if left else uj
                         bhi = uj + delta if right else uj
+                        best = best0 if kind == 0 else best1
+                        reach = np.inf if special[i] else _bound(
+                            blo, bhi, h[i], lam.real, swing, smooth[kind], kk, has_harm, w[i],
+                            wave_part[kind], scratch)
+                        if reach <= best * (1.0 + prune):
+                            continue
+                        mid = ay[kind, t]
+                        lo_v = ay[kind, t - 1] if left else mid
+                        hi_v = ay[kind, t + 1] if right else mid
+                        shift = 0.0
+                        if left and right and hi_v + lo_v - 2 * mid < 0:
+                            shift = math.atan2(0.5 * (hi_v - lo_v) / sin_phase,
+                                               0.5 * (hi_v + lo_v - 2 * mid) / cos_phase) / phase
+                        start = uj + min(max(shift, -1.0), 1.0) * delta
                         value = _polish(i, start, blo, bhi, kind, lam, wd, removed, c, r, kk,
                                         special, taylor, tcoef, nterms, starts, has_harm, w,
                                         f, g1, g2, poly, ac, as_, h[i], step_tol, gain_tol,
@@ -349,6 +391,40 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                             best1 = max(best1, value)
         during[col] = best0
         peak[col] = best1
+
+
+@_helper
+def _bound(lo, hi, hi_end, decay_rate, swing, smooth, kk, has_harm, w, wave, scratch):
+    """An upper bound of ``|y|`` on ``[lo, hi]`` of a (non-special) segment.
+
+    In the fast form ``y = Im(C exp(-lambda u)) / omega_d + S(u)``: the oscillation is
+    at most ``swing exp(-zeta omega lo)`` (``swing = |C| / omega_d``); ``S``, the
+    polynomial ``sum_j smooth_j u^j`` (``smooth_j = Im r_j / omega_d - removed p_j``)
+    and the harmonic ``alpha cos(W u) + beta sin(W u)`` (``wave = (alpha, beta,
+    |W| hypot(alpha, beta))``), is bounded through its Taylor coefficients ``b_n`` at
+    the centre ``u_c`` of the bracket (half-width ``d``):
+    ``|b_0| + sum_n |b_n| d^n + d |W| hypot(alpha, beta)``.
+    """
+    lo = min(max(lo, 0.0), hi_end)
+    hi = min(max(hi, 0.0), hi_end)
+    uc, d = 0.5 * (lo + hi), 0.5 * (hi - lo)
+    for j in range(kk):
+        scratch[j] = smooth[j]
+    # Taylor shift to u_c: after pass n, scratch[n] is the n-th coefficient at u_c
+    for n in range(kk):
+        for j in range(kk - 2, n - 1, -1):
+            scratch[j] += scratch[j + 1] * uc
+    base = scratch[0]
+    total = 0.0
+    dpow = 1.0
+    for n in range(1, kk):
+        dpow *= d
+        total += abs(scratch[n]) * dpow
+    if has_harm:
+        base += wave[0] * math.cos(w * uc) + wave[1] * math.sin(w * uc)
+        total += d * wave[2]
+    envelope = swing if decay_rate == 0.0 else swing * math.exp(-decay_rate * lo)
+    return envelope + abs(base) + total
 
 
 @_helper

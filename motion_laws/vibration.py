@@ -74,8 +74,8 @@ __all__ = [
     "DEFAULT_MAX_SAMPLES",
     "DEFAULT_MAX_STATES",
     "DEFAULT_SAMPLES_PER_PERIOD",
-    "EXACT_PATH_VARIABLE",
     "EXACT_PATHS",
+    "EXACT_PATH_VARIABLE",
     "RESPONSE_OUTPUTS",
     "Vibration",
     "residual_vibration",
@@ -129,6 +129,10 @@ _MAX_STEPS = 40
 _STEP_TOL = 1e-10
 #: ... or when Newton's predicted gain is below this fraction of ``|y|``.
 _GAIN_TOL = 2.0**-56
+#: The compiled path does not polish a candidate whose upper bound on its segment's
+#: fast form is within this fraction of the largest value found: it could raise
+#: the maximum by at most that (peaks of the same height are polished once).
+_PRUNE_TOL = 1e-14
 #: Grid local maxima at least this fraction of the grid maximum are polished.
 #: On a grid of 8 points per period an oscillation's peak is underestimated by
 #: at most ``1 - cos(pi/8)`` (7.6 %), so 0.75 keeps every peak that can be the
@@ -258,7 +262,8 @@ def _frozen(values: np.ndarray) -> np.ndarray:
 _TAYLOR_RADII = _frozen(np.array([_taylor_radius(d) for d in range(32)]))
 #: The maxima search's constants, in the order ``_exact_kernel.exact_path`` reads them.
 _SEARCH = _frozen(np.array(
-    [_STEP_TOL, _GAIN_TOL, _MAX_STEPS, _CANDIDATE_BAND, _GRID_PER_PERIOD, _MIN_POINTS],
+    [_STEP_TOL, _GAIN_TOL, _MAX_STEPS, _CANDIDATE_BAND, _GRID_PER_PERIOD, _MIN_POINTS,
+     _PRUNE_TOL],
     dtype=float,
 ))
 
@@ -732,7 +737,8 @@ def _check_grid(law: Law, omega: np.ndarray, limit: int, option: str, hint: str 
     fastest = float(omega.max())
     if law.harmonic is not None:
         fastest = max(fastest, float(np.abs(law.harmonic[0]).max()))
-    bound = (1.001 * float(np.sum(cast(np.ndarray, law.durations))) * fastest / (2 * math.pi) * _GRID_PER_PERIOD
+    length = 1.001 * float(np.sum(cast(np.ndarray, law.durations)))
+    bound = (length * fastest / (2 * math.pi) * _GRID_PER_PERIOD
              + (_MIN_POINTS + 2) * law.n_segments + 1) * omega.size
     if bound < limit:
         return

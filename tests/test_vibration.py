@@ -10,6 +10,10 @@
 4. :func:`vibration_graph` invariants;
 5. bad input, ``match=`` on every error.
 
+Every test runs on both implementations of the exact path
+(:data:`motion_laws.vibration.EXACT_PATH_VARIABLE`): the compiled kernels (numba;
+skipped without it) and the numpy code.
+
 Tolerances on the exact path are absolute on quantities normalised by ``|D|``
 (or by the natural scale of the integral, see :func:`transform`): near a zero of
 the residual a relative tolerance means nothing.
@@ -36,6 +40,7 @@ from motion_laws import (
     vibration_graph,
     vibration_graphs,
 )
+from motion_laws.vibration import EXACT_PATH_VARIABLE, EXACT_PATHS
 
 SWEEP_SIZE = int(os.environ.get("MOTION_LAWS_SWEEP_SIZE", "200"))
 F_BENCH = ml.BENCH.frequency
@@ -46,6 +51,16 @@ BENCH_LAWS = {
     **{f"{name}+cruise": law for name, law in ml.bench_laws(velocity=True).items()},
 }
 TAU = np.linspace(0.5, 10.0, 1000)
+
+
+@pytest.fixture(autouse=True, params=EXACT_PATHS)
+def exact_path(request, monkeypatch) -> str | None:
+    """Each test on each implementation of the exact path (None: the default one)."""
+    if request.param == "numba":
+        pytest.importorskip("numba")
+    if request.param is not None:
+        monkeypatch.setenv(EXACT_PATH_VARIABLE, request.param)
+    return request.param
 
 
 def np_sinc(x: np.ndarray) -> np.ndarray:
@@ -439,6 +454,9 @@ def test_graphs_stack_the_laws():
 
 
 @pytest.mark.slow
+# the simulation dominates: on the default path only (test_vibration_paths.py ties
+# the other one to it)
+@pytest.mark.parametrize("exact_path", [None], indirect=True, ids=["default"])
 def test_graph_maxima_against_a_fine_simulation():
     """An independent scan: ``simulate`` at 2000 points per mode period.
 
