@@ -294,8 +294,10 @@ def test_residual_only_takes_bools_only(value):
         ml.vibration_graph(law, [1.0], residual_only=value)
 
 
-def test_graph_of_too_many_modes_is_refused_before_allocating():
+def test_graph_of_too_many_modes_is_refused_before_allocating(monkeypatch):
     """The exact path's states (modes times segments) are counted before it is built."""
+    # the numpy path holds every state at once (the compiled one, a mode's at a time)
+    monkeypatch.setenv(vibration_module.EXACT_PATH_VARIABLE, "numpy")
     law = BENCH_LAWS["jerk_limited"]
     tau = np.linspace(0.5, 10.0, 1000)
     want = f"{1000 * law.n_segments:.3g} states (1000 modes x {law.n_segments} segments"
