@@ -18,6 +18,16 @@ The tracking error obeys ``eps'' + 2 zeta omega eps' + omega^2 eps = a(t)`` with
 * **simulation** (:func:`simulate`): the law sampled on a uniform grid and
   passed through :func:`control.forced_response`.
 
+The exact path has two implementations that give the same numbers to rounding (the
+tests hold them to 1e-12 of the terms summed): this module's numpy code, which takes
+a batch of modes segment by segment, and compiled kernels (``motion_laws._exact_kernel``,
+numba, the ``fast`` extra), which take one mode at a time through the same formulas
+and decisions; one call of :func:`vibration` is then some hundred times faster than
+one ``forced_response`` of the move, where numpy's fixed cost per array operation
+caps it at a few times. The kernels are used when numba is installed, unless the
+environment variable :data:`EXACT_PATH_VARIABLE` says ``numpy``; importing the
+package never imports numba.
+
 Three measures, in metres (``vibration``) or divided by ``|D|``
 (``vibration_graph``):
 
@@ -37,7 +47,10 @@ Three measures, in metres (``vibration``) or divided by ``|D|``
 The maxima are found on a grid of at least 8 points per mode period (and 4
 intervals per segment); every local maximum of the grid that may be the largest
 is then polished by Newton's method on the exact derivative, so they are exact
-to rounding.
+to rounding. The compiled path polishes a candidate only if an upper bound of the
+measure on its bracket (from the fast form: the free oscillation's envelope plus a
+Taylor bound of the smooth part) exceeds the largest value found by more than
+``1e-14``: peaks of the same height are polished once.
 """
 
 from __future__ import annotations
