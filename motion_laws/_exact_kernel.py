@@ -33,6 +33,9 @@ _jit = numba.njit(**_OPTIONS)
 #: (numba's ``_nrt=False``): a call then does not count references to each array it
 #: takes, which costs several times their arithmetic (measured with numba 0.68).
 _helper = numba.njit(**_OPTIONS, _nrt=False)  # type: ignore[call-overload]
+#: ... and those on the hot path are inlined where they are called (a call passes
+#: every array as its seven fields, which costs more than their arithmetic too).
+_hot = numba.njit(**_OPTIONS, _nrt=False, forceinline=True)  # type: ignore[call-overload]
 
 #: Grid values held at once per member (memory stays bounded on long moves).
 _RUN = 4096
@@ -67,7 +70,7 @@ def _phi_exact(z: complex) -> complex:
     return _expm1(z) / z
 
 
-@_helper
+@_hot
 def _state(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has_harm, w, f,
            g1, g2):
     """``q`` on segment ``i`` at local time ``u`` (``_Points.state``)."""
@@ -101,6 +104,14 @@ def _state(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has_harm
 
 
 @_helper
+def _state_call(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has_harm, w, f,
+                g1, g2):
+    """:func:`_state` as a call, where it is not on the hot path (one compiled copy)."""
+    return _state(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has_harm, w, f,
+                  g1, g2)
+
+
+@_hot
 def _accel3(poly, i, kk, u, has_harm, w, ac, as_):
     """The acceleration and its first two derivatives (``_acceleration_at``)."""
     a0, a1, a2 = 0.0, 0.0, 0.0
@@ -223,8 +234,12 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
     ay = np.empty((2, _RUN + 2))
     cand = np.empty((2, _RUN + 2))  # grid index and value of each candidate of a run
     scratch = np.empty(kk)
-    smooth = np.empty((2, kk))
-    wave_part = np.zeros((2, 3))
+    smooth = np.empty((m, 2, kk))
+    wave_part = np.zeros((m, 2, 3))
+    swing = np.empty(m)
+    reach = np.empty((2, m))
+    key = np.empty(m)
+    order = np.empty(m, dtype=np.int64)
     two_pi = 2 * math.pi
     for col in range(omega.size):
         om, ze = omega[col], zeta[col]
@@ -263,7 +278,7 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                 for j in range(nterms):
                     p = poly[i, j] if j < kk else 0.0
                     tcoef[i, j + 1] = (p - lam * tcoef[i, j]) / (j + 1)
-            q = _state(i, h[i], lam, c, r, kk, special, taylor, tcoef, nterms, starts,
+            q = _state_call(i, h[i], lam, c, r, kk, special, taylor, tcoef, nterms, starts,
                        has_harm, w, f, g1, g2)
         if jumps[0, m] != 0.0 or jumps[1, m] != 0.0:
             q = q + (jumps[1, m] - lam * jumps[0, m])
@@ -271,13 +286,46 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
         if not want_peaks:
             continue
         # the maxima during the move: grid, candidates, safeguarded Newton polish
-        w2 = om**2
         removed = 1.0 / om**2
+        inv_wd = 1.0 / wd
         best0, best1 = 0.0, 0.0
         for i in range(m):
             fastest = om if not has_harm else max(om, abs(w[i]))
             counts[i] = max(min_points, math.ceil(h[i] * fastest / two_pi * per_period)) + 1
-        for i in range(m):
+            # the fast form's smooth part S(u) of each measure, for the bounds
+            for j in range(kk):
+                smooth[i, 0, j] = r[i, j].imag / wd - removed * poly[i, j]
+                smooth[i, 1, j] = r[i, j].imag / wd
+            if has_harm:
+                for kind in range(2):
+                    m_rem = removed if kind == 0 else 0.0
+                    wave_part[i, kind, 0] = (g1[i].imag + g2[i].imag) / wd - m_rem * ac[i]
+                    wave_part[i, kind, 1] = (g1[i].real - g2[i].real) / wd - m_rem * as_[i]
+                    wave_part[i, kind, 2] = abs(w[i]) * math.hypot(wave_part[i, kind, 0],
+                                                                   wave_part[i, kind, 1])
+            swing[i] = abs(c[i]) / wd
+            for kind in range(2):
+                reach[kind, i] = np.inf if special[i] else _bound(
+                    0.0, h[i], h[i], lam.real, swing[i], smooth[i, kind], kk, has_harm, w[i],
+                    wave_part[i, kind], scratch)
+            key[i] = -(reach[0, i] + reach[1, i])
+        # the segments that may reach highest first (a higher running maximum lets
+        # fewer candidates through); a segment whose bound cannot raise either
+        # maximum is passed over whole
+        if m <= 32:
+            for i in range(m):
+                order[i] = i
+                k2 = i
+                while k2 > 0 and key[order[k2 - 1]] > key[order[k2]]:
+                    order[k2 - 1], order[k2] = order[k2], order[k2 - 1]
+                    k2 -= 1
+        else:
+            order[:] = np.argsort(key, kind="mergesort")
+        for oi in range(m):
+            i = order[oi]
+            if (reach[0, i] <= best0 * (1.0 + prune)
+                    and reach[1, i] <= best1 * (1.0 + prune)):
+                continue
             count = counts[i]
             delta = h[i] / (count - 1)
             ci = c[i]
@@ -300,7 +348,7 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         decay = decay * step
                         wave = wave * wstep
                     if special[i]:
-                        im = _state(i, u, lam, c, r, kk, special, taylor, tcoef, nterms,
+                        im = _state_call(i, u, lam, c, r, kk, special, taylor, tcoef, nterms,
                                     starts, has_harm, w, f, g1, g2).imag
                     else:
                         im = ci.real * decay.imag + ci.imag * decay.real
@@ -316,8 +364,8 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         acc = acc * u + poly[i, j]
                     if has_harm:
                         acc = acc + (ac[i] * wave.real + as_[i] * wave.imag)
-                    eps = im / wd
-                    ay[0, jj - lo_j] = abs(eps - acc / w2)
+                    eps = im * inv_wd
+                    ay[0, jj - lo_j] = abs(eps - acc * removed)
                     ay[1, jj - lo_j] = abs(eps)
                 for t in range(size):
                     best0 = max(best0, ay[0, t])
@@ -325,18 +373,6 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                 # candidates: local maxima within the segment, in the band of the best
                 phase = wd * delta
                 sin_phase, cos_phase = math.sin(phase), math.cos(phase) - 1.0
-                # the fast form's smooth part S(u) of each measure, for the bounds
-                for j in range(kk):
-                    smooth[0, j] = r[i, j].imag / wd - removed * poly[i, j]
-                    smooth[1, j] = r[i, j].imag / wd
-                if has_harm:
-                    for kind in range(2):
-                        m_rem = removed if kind == 0 else 0.0
-                        wave_part[kind, 0] = (g1[i].imag + g2[i].imag) / wd - m_rem * ac[i]
-                        wave_part[kind, 1] = (g1[i].real - g2[i].real) / wd - m_rem * as_[i]
-                        wave_part[kind, 2] = abs(w[i]) * math.hypot(wave_part[kind, 0],
-                                                                    wave_part[kind, 1])
-                swing = abs(ci) / wd
                 for kind in range(2):
                     bound = band * (best0 if kind == 0 else best1)
                     n_cand, top = 0, -1
@@ -368,10 +404,10 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         blo = uj - delta if left else uj
                         bhi = uj + delta if right else uj
                         best = best0 if kind == 0 else best1
-                        reach = np.inf if special[i] else _bound(
-                            blo, bhi, h[i], lam.real, swing, smooth[kind], kk, has_harm, w[i],
-                            wave_part[kind], scratch)
-                        if reach <= best * (1.0 + prune):
+                        limit = np.inf if special[i] else _bound(
+                            blo, bhi, h[i], lam.real, swing[i], smooth[i, kind], kk, has_harm,
+                            w[i], wave_part[i, kind], scratch)
+                        if limit <= best * (1.0 + prune):
                             continue
                         mid = ay[kind, t]
                         lo_v = ay[kind, t - 1] if left else mid
@@ -393,7 +429,7 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
         peak[col] = best1
 
 
-@_helper
+@_hot
 def _bound(lo, hi, hi_end, decay_rate, swing, smooth, kk, has_harm, w, wave, scratch):
     """An upper bound of ``|y|`` on ``[lo, hi]`` of a (non-special) segment.
 
@@ -427,7 +463,7 @@ def _bound(lo, hi, hi_end, decay_rate, swing, smooth, kk, has_harm, w, wave, scr
     return envelope + abs(base) + total
 
 
-@_helper
+@_hot
 def _polish(i, u, lo, hi, kind, lam, wd, removed, c, r, kk, special, taylor, tcoef, nterms,
             starts, has_harm, w, f, g1, g2, poly, ac, as_, hi_end, step_tol, gain_tol,
             max_steps):
