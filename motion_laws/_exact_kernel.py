@@ -72,28 +72,31 @@ def _phi_exact(z: complex) -> complex:
 
 @_hot
 def _state(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has_harm, w, f,
-           g1, g2):
-    """``q`` on segment ``i`` at local time ``u`` (``_Points.state``)."""
+           g1, g2, e):
+    """``q`` on segment ``i`` at local time ``u`` (``_Points.state``); ``e`` is
+    ``exp(jWu)`` of the segment's harmonic (read only if ``has_harm``)."""
     if not special[i]:
         q = r[i, kk - 1]
         for j in range(kk - 2, -1, -1):
             q = q * u + r[i, j]
         q = np.exp(-lam * u) * c[i] + q
         if has_harm:
-            e = np.exp(1j * (w[i] * u))
             q = q + g1[i] * e + g2[i] * e.conjugate()
         return q
     # _Response._q_careful
-    decay = np.exp(-lam * u)
-    rp = 0.0j
-    for j in range(kk - 1, -1, -1):
-        rp = rp * u + r[i, j]
-    value = decay * (starts[i] - r[i, 0]) + rp
     if taylor[i]:
-        series = 0.0j
+        value = 0.0j
         for j in range(nterms, -1, -1):
-            series = series * u + tcoef[i, j]
-        value = series
+            value = value * u + tcoef[i, j]
+        if not has_harm:
+            return value
+        decay = np.exp(-lam * u)
+    else:
+        decay = np.exp(-lam * u)
+        rp = 0.0j
+        for j in range(kk - 1, -1, -1):
+            rp = rp * u + r[i, j]
+        value = decay * (starts[i] - r[i, 0]) + rp
     if has_harm:
         fi = f[i]
         value = value + decay * u * (
@@ -107,13 +110,15 @@ def _state(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has_harm
 def _state_call(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has_harm, w, f,
                 g1, g2):
     """:func:`_state` as a call, where it is not on the hot path (one compiled copy)."""
+    e = np.exp(1j * (w[i] * u)) if has_harm else 0j
     return _state(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has_harm, w, f,
-                  g1, g2)
+                  g1, g2, e)
 
 
 @_hot
-def _accel3(poly, i, kk, u, has_harm, w, ac, as_):
-    """The acceleration and its first two derivatives (``_acceleration_at``)."""
+def _accel3(poly, i, kk, u, has_harm, w, ac, as_, cw, sw):
+    """The acceleration and its first two derivatives (``_acceleration_at``); ``cw``,
+    ``sw`` are ``cos(Wu)``, ``sin(Wu)`` (read only if ``has_harm``)."""
     a0, a1, a2 = 0.0, 0.0, 0.0
     for j in range(kk - 1, -1, -1):
         a0 = a0 * u + poly[i, j]
@@ -123,7 +128,6 @@ def _accel3(poly, i, kk, u, has_harm, w, ac, as_):
         a2 = a2 * u + poly[i, j] * (j * (j - 1))
     if has_harm:
         wi = w[i]
-        cw, sw = math.cos(wi * u), math.sin(wi * u)
         a0 = a0 + (ac[i] * cw + as_[i] * sw)
         a1 = a1 + wi * (ac[i] * (-sw) + as_[i] * cw)
         a2 = a2 + wi**2 * (ac[i] * (-cw) + as_[i] * (-sw))
@@ -277,7 +281,9 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                 tcoef[i, 0] = q
                 for j in range(nterms):
                     p = poly[i, j] if j < kk else 0.0
-                    tcoef[i, j + 1] = (p - lam * tcoef[i, j]) / (j + 1)
+                    # a complex over a real divided part by part, as numpy does
+                    z = p - lam * tcoef[i, j]
+                    tcoef[i, j + 1] = complex(z.real / (j + 1), z.imag / (j + 1))
             q = _state_call(i, h[i], lam, c, r, kk, special, taylor, tcoef, nterms, starts,
                        has_harm, w, f, g1, g2)
         if jumps[0, m] != 0.0 or jumps[1, m] != 0.0:
@@ -475,9 +481,11 @@ def _polish(i, u, lo, hi, kind, lam, wd, removed, c, r, kk, special, taylor, tco
     m_rem = removed if kind == 0 else 0.0
     value = 0.0
     for _ in range(max_steps):
+        # exp(jWu) once for the state and the acceleration (its real part is cos(Wu))
+        e = np.exp(1j * (w[i] * u)) if has_harm else 0j
         q = _state(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has_harm, w,
-                   f, g1, g2)
-        a0, a1, a2 = _accel3(poly, i, kk, u, has_harm, w, ac, as_)
+                   f, g1, g2, e)
+        a0, a1, a2 = _accel3(poly, i, kk, u, has_harm, w, ac, as_, e.real, e.imag)
         lq = lam * q
         y = q.imag / wd - m_rem * a0
         dy = -lq.imag / wd - m_rem * a1
