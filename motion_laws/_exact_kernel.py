@@ -239,7 +239,7 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
     cand = np.empty((2, _RUN + 2))  # grid index and value of each candidate of a run
     scratch = np.empty(kk)
     smooth = np.empty((m, 2, kk))
-    wave_part = np.zeros((m, 2, 3))
+    wave_part = np.zeros((m, 2, 5))
     swing = np.empty(m)
     reach = np.empty((2, m))
     key = np.empty(m)
@@ -307,13 +307,22 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                     m_rem = removed if kind == 0 else 0.0
                     wave_part[i, kind, 0] = (g1[i].imag + g2[i].imag) / wd - m_rem * ac[i]
                     wave_part[i, kind, 1] = (g1[i].real - g2[i].real) / wd - m_rem * as_[i]
-                    wave_part[i, kind, 2] = abs(w[i]) * math.hypot(wave_part[i, kind, 0],
-                                                                   wave_part[i, kind, 1])
+                    amplitude = math.hypot(wave_part[i, kind, 0], wave_part[i, kind, 1])
+                    wave_part[i, kind, 2] = abs(w[i]) * amplitude
+                    wave_part[i, kind, 3] = amplitude
+                    wave_part[i, kind, 4] = math.atan2(wave_part[i, kind, 1],
+                                                       wave_part[i, kind, 0])
             swing[i] = abs(c[i]) / wd
             for kind in range(2):
-                reach[kind, i] = np.inf if special[i] else _bound(
-                    0.0, h[i], h[i], lam.real, swing[i], smooth[i, kind], kk, has_harm, w[i],
-                    wave_part[i, kind], scratch)
+                if not special[i]:
+                    reach[kind, i] = _bound(0.0, h[i], h[i], lam.real, swing[i],
+                                            smooth[i, kind], kk, has_harm, w[i],
+                                            wave_part[i, kind], scratch)
+                elif taylor[i] and not has_harm:
+                    reach[kind, i] = _series_bound(i, h[i], kind, removed, wd, tcoef, nterms,
+                                                   poly, kk)
+                else:
+                    reach[kind, i] = np.inf
             key[i] = -(reach[0, i] + reach[1, i])
         # the segments that may reach highest first (a higher running maximum lets
         # fewer candidates through); a segment whose bound cannot raise either
@@ -339,40 +348,52 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                 b = min(count, a + _RUN)
                 lo_j, hi_j = max(a - 1, 0), min(b + 1, count)
                 size = hi_j - lo_j
-                # exp(-lambda u_j) and exp(jW u_j): one exponential every _BLOCK points,
-                # powers of the step between (at most _BLOCK roundings)
-                step = np.exp(-lam * delta)
-                wstep = np.exp(1j * (w[i] * delta)) if has_harm else 0j
-                decay, wave = 0j, 0j
-                for jj in range(lo_j, hi_j):
-                    u = jj * delta
-                    if (jj - lo_j) % _BLOCK == 0:
-                        decay = np.exp(-lam * u)
+                if special[i]:
+                    for jj in range(lo_j, hi_j):
+                        u = jj * delta
+                        eps = _state_call(i, u, lam, c, r, kk, special, taylor, tcoef, nterms,
+                                          starts, has_harm, w, f, g1, g2).imag * inv_wd
+                        acc = 0.0
+                        for j in range(kk - 1, -1, -1):
+                            acc = acc * u + poly[i, j]
                         if has_harm:
-                            wave = np.exp(1j * (w[i] * u))
-                    else:
-                        decay = decay * step
-                        wave = wave * wstep
-                    if special[i]:
-                        im = _state_call(i, u, lam, c, r, kk, special, taylor, tcoef, nterms,
-                                    starts, has_harm, w, f, g1, g2).imag
-                    else:
-                        im = ci.real * decay.imag + ci.imag * decay.real
-                        rp = r[i, kk - 1].imag
+                            acc = acc + (ac[i] * math.cos(w[i] * u) + as_[i] * math.sin(w[i] * u))
+                        ay[0, jj - lo_j] = abs(eps - acc * removed)
+                        ay[1, jj - lo_j] = abs(eps)
+                else:
+                    # y = Im(C exp(-lambda u)) / omega_d + S(u), S the smooth part of each
+                    # measure; exp(-lambda u_j) and exp(jW u_j): one exponential every
+                    # _BLOCK points, powers of the step between (at most _BLOCK roundings)
+                    step = np.exp(-lam * delta)
+                    wstep = np.exp(1j * (w[i] * delta)) if has_harm else 0j
+                    decay, wave = 0j, 0j
+                    c_re, c_im = ci.real * inv_wd, ci.imag * inv_wd
+                    s0, s1 = smooth[i, 0], smooth[i, 1]
+                    cos0, sin0 = wave_part[i, 0, 0], wave_part[i, 0, 1]
+                    cos1, sin1 = wave_part[i, 1, 0], wave_part[i, 1, 1]
+                    phase_count = 0
+                    for jj in range(lo_j, hi_j):
+                        u = jj * delta
+                        if phase_count == 0:
+                            decay = np.exp(-lam * u)
+                            if has_harm:
+                                wave = np.exp(1j * (w[i] * u))
+                        else:
+                            decay = decay * step
+                            wave = wave * wstep
+                        phase_count += 1
+                        if phase_count == _BLOCK:
+                            phase_count = 0
+                        osc = c_re * decay.imag + c_im * decay.real
+                        p0, p1 = s0[kk - 1], s1[kk - 1]
                         for j in range(kk - 2, -1, -1):
-                            rp = rp * u + r[i, j].imag
-                        im = im + rp
+                            p0 = p0 * u + s0[j]
+                            p1 = p1 * u + s1[j]
                         if has_harm:
-                            im = (im + (g1[i].imag + g2[i].imag) * wave.real
-                                  + (g1[i].real - g2[i].real) * wave.imag)
-                    acc = 0.0
-                    for j in range(kk - 1, -1, -1):
-                        acc = acc * u + poly[i, j]
-                    if has_harm:
-                        acc = acc + (ac[i] * wave.real + as_[i] * wave.imag)
-                    eps = im * inv_wd
-                    ay[0, jj - lo_j] = abs(eps - acc * removed)
-                    ay[1, jj - lo_j] = abs(eps)
+                            p0 = p0 + (cos0 * wave.real + sin0 * wave.imag)
+                            p1 = p1 + (cos1 * wave.real + sin1 * wave.imag)
+                        ay[0, jj - lo_j] = abs(osc + p0)
+                        ay[1, jj - lo_j] = abs(osc + p1)
                 for t in range(size):
                     best0 = max(best0, ay[0, t])
                     best1 = max(best1, ay[1, t])
@@ -410,9 +431,15 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         blo = uj - delta if left else uj
                         bhi = uj + delta if right else uj
                         best = best0 if kind == 0 else best1
-                        limit = np.inf if special[i] else _bound(
-                            blo, bhi, h[i], lam.real, swing[i], smooth[i, kind], kk, has_harm,
-                            w[i], wave_part[i, kind], scratch)
+                        if not special[i]:
+                            limit = _bound(blo, bhi, h[i], lam.real, swing[i],
+                                           smooth[i, kind], kk, has_harm, w[i],
+                                           wave_part[i, kind], scratch)
+                        elif taylor[i] and not has_harm:
+                            limit = _series_bound(i, min(max(bhi, 0.0), h[i]), kind, removed,
+                                                  wd, tcoef, nterms, poly, kk)
+                        else:
+                            limit = np.inf
                         if limit <= best * (1.0 + prune):
                             continue
                         mid = ay[kind, t]
@@ -442,10 +469,11 @@ def _bound(lo, hi, hi_end, decay_rate, swing, smooth, kk, has_harm, w, wave, scr
     In the fast form ``y = Im(C exp(-lambda u)) / omega_d + S(u)``: the oscillation is
     at most ``swing exp(-zeta omega lo)`` (``swing = |C| / omega_d``); ``S``, the
     polynomial ``sum_j smooth_j u^j`` (``smooth_j = Im r_j / omega_d - removed p_j``)
-    and the harmonic ``alpha cos(W u) + beta sin(W u)`` (``wave = (alpha, beta,
-    |W| hypot(alpha, beta))``), is bounded through its Taylor coefficients ``b_n`` at
-    the centre ``u_c`` of the bracket (half-width ``d``):
-    ``|b_0| + sum_n |b_n| d^n + d |W| hypot(alpha, beta)``.
+    and the harmonic ``alpha cos(W u) + beta sin(W u) = R cos(W u - phi)`` (``wave =
+    (alpha, beta, |W| R, R, phi)``), is bounded through the polynomial's Taylor
+    coefficients ``b_n`` at the centre ``u_c`` of the bracket (half-width ``d``):
+    ``|S(u_c)| + sum_n |b_n| d^n + d |W| R``, or ``|b_0| + sum_n |b_n| d^n`` plus the
+    harmonic's largest value on the bracket, whichever is smaller.
     """
     lo = min(max(lo, 0.0), hi_end)
     hi = min(max(hi, 0.0), hi_end)
@@ -462,11 +490,37 @@ def _bound(lo, hi, hi_end, decay_rate, swing, smooth, kk, has_harm, w, wave, scr
     for n in range(1, kk):
         dpow *= d
         total += abs(scratch[n]) * dpow
+    smooth_max = abs(base) + total
     if has_harm:
-        base += wave[0] * math.cos(w * uc) + wave[1] * math.sin(w * uc)
-        total += d * wave[2]
+        # |S| <= |S(u_c)| + remainder + d |W| R, or the polynomial's bound plus the
+        # harmonic's largest value on the bracket, R cos(W u - phi): R if a crest
+        # W u - phi = k pi lies inside, else the larger end
+        at_centre = abs(base + wave[0] * math.cos(w * uc) + wave[1] * math.sin(w * uc))
+        theta_lo, theta_hi = w * lo - wave[4], w * hi - wave[4]
+        if theta_lo > theta_hi:
+            theta_lo, theta_hi = theta_hi, theta_lo
+        if math.floor(theta_hi / math.pi) > math.floor(theta_lo / math.pi):
+            wave_max = wave[3]
+        else:
+            wave_max = wave[3] * max(abs(math.cos(theta_lo)), abs(math.cos(theta_hi)))
+        smooth_max = min(at_centre + total + d * wave[2], smooth_max + wave_max)
     envelope = swing if decay_rate == 0.0 else swing * math.exp(-decay_rate * lo)
-    return envelope + abs(base) + total
+    return envelope + smooth_max
+
+
+@_helper
+def _series_bound(i, hi, kind, removed, wd, tcoef, nterms, poly, kk):
+    """An upper bound of ``|y|`` on ``[0, hi]`` of a segment whose state is its Taylor
+    series ``q = sum_j c_j u^j`` (no harmonic): ``sum_j |c_j| hi^j / omega_d`` plus,
+    for ``during_motion``, ``removed sum_j |p_j| hi^j``."""
+    q_max = 0.0
+    for j in range(nterms, -1, -1):
+        q_max = q_max * hi + abs(tcoef[i, j])
+    a_max = 0.0
+    if kind == 0:
+        for j in range(kk - 1, -1, -1):
+            a_max = a_max * hi + abs(poly[i, j])
+    return q_max / wd + removed * a_max
 
 
 @_hot
