@@ -177,3 +177,21 @@ def test_importing_the_package_and_the_command_line_does_not_import_numba():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_without_numba_the_numpy_path_serves():
+    """numba missing (an import that fails): the default path is the numpy one."""
+    code = (
+        "import sys; sys.modules['numba'] = None\n"
+        "import os, motion_laws as ml\n"
+        "law = ml.bench_laws()['jerk_limited']; mode = ml.FlexibleMode(12.1, 0.05)\n"
+        "a = ml.vibration(law, mode)\n"
+        "os.environ['MOTION_LAWS_EXACT_PATH'] = 'numpy'\n"
+        "b = ml.vibration(law, mode)\n"
+        "print(a == b, 'motion_laws._exact_kernel' in sys.modules)\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != EXACT_PATH_VARIABLE}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, env=env)
+    assert out.stdout.split() == ["True", "False"]
+
