@@ -164,8 +164,8 @@ def one_forced_response(law, mode: FlexibleMode) -> Callable[[], object]:
 def test_vibration_call_speed(benchmark, path, name, zeta):
     """One ``vibration(law, mode)`` (bench law and mode): at least 50 times as fast
     (numpy path: twice) as one ``forced_response`` of the same move at the default
-    200 points per period (itself about 2 ms), i.e. under about 40 us; the
-    medians and the worst case are reported."""
+    200 points per period (itself about 2 ms), i.e. under about 40 us; the ratio
+    of the best rounds, the medians and the worst case reported."""
     required = REQUIRED[path][0]
     law = BENCH_LAWS[name]
     mode = FlexibleMode(BENCH.frequency, zeta)
@@ -179,10 +179,13 @@ def test_vibration_call_speed(benchmark, path, name, zeta):
     }, repeat=7)
     v = summary(times["vibration"], 1.0 / calls)
     f = summary(times["forced_response"], 5.0 / calls)
-    ratio = f["median"] / v["median"]
+    # the best of the rounds: a call of some 20 us is easily caught by another
+    # process's time slice, which the best round escapes (the medians are reported)
+    ratio = f["best"] / v["best"]
     benchmark.extra_info.update(
         {"vibration_s": v, "forced_response_s": f, "ratio": ratio, "required": required})
-    print(f"\nvibration({name}, zeta={zeta}, {path}): median {v['median'] * 1e3:.3f} ms "
-          f"(worst {v['worst'] * 1e3:.3f} ms); one forced_response median "
-          f"{f['median'] * 1e3:.3f} ms; ratio {ratio:.1f} (required {required:g})")
+    print(f"\nvibration({name}, zeta={zeta}, {path}): best {v['best'] * 1e3:.4f} ms, median "
+          f"{v['median'] * 1e3:.4f} ms (worst {v['worst'] * 1e3:.4f} ms); one forced_response "
+          f"best {f['best'] * 1e3:.3f} ms, median {f['median'] * 1e3:.3f} ms; ratio of the "
+          f"best {ratio:.1f} (required {required:g})")
     assert ratio >= required
