@@ -171,8 +171,9 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
             as_[i] = -wi * wi * harmonic[2, i]
             f[i] = 0.5 * (ac[i] - 1j * as_[i])
     # degree of each segment's forcing (-1: none)
-    degree = np.full(m, -1)
+    degree = np.empty(m, dtype=np.int64)
     for i in range(m):
+        degree[i] = -1
         for p in range(kk):
             if poly[i, p] != 0:
                 degree[i] = p
@@ -206,7 +207,9 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
             before = left
         # the law's values at its breakpoints (the segment starting there)
         for i in range(m + 1):
-            j = np.searchsorted(breaks, breaks[i], side="right") - 1
+            j = i  # the last segment starting at breaks[i] (searchsorted, right, - 1)
+            while j < m and breaks[j + 1] <= breaks[i]:
+                j += 1
             if j >= m:
                 value = distance if order == 0 else 0.0
             else:
