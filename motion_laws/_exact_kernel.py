@@ -9,10 +9,15 @@ points per mode period, the candidate band, the safeguarded Newton polish), so
 the two agree to rounding; the tests hold them to 1e-12.
 
 The differences are of rounding only: each member's grid is as fine as its own
-mode needs (the numpy path shares one grid per group of members), the grid's
-decay ``exp(-lambda u_j)`` is always the product of two short tables, a member's
-Taylor series has as many terms as its own segments need, and a Newton
-candidate stops at its own convergence.
+mode needs (the numpy path shares one grid per group of members); on the grid,
+``exp(-lambda u_j)`` is an exponential every ``_BLOCK`` points and powers of the
+step between, and each measure is the oscillation plus its smooth part; a
+member's Taylor series has as many terms as its own segments need; a Newton
+candidate stops at its own convergence. And two kinds of work the numpy path does
+are passed over where an upper bound shows they cannot raise a maximum by more
+than ``1e-14`` of it: the segments, taken by decreasing bound, and the candidates
+of a segment after its highest (see ``vibration._PRUNE_TOL``); peaks of the same
+height are then polished once.
 """
 
 from __future__ import annotations
