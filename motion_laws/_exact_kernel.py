@@ -355,7 +355,6 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
             for a in range(0, count, _RUN):
                 b = min(count, a + _RUN)
                 lo_j, hi_j = max(a - 1, 0), min(b + 1, count)
-                size = hi_j - lo_j
                 if special[i]:
                     for jj in range(lo_j, hi_j):
                         u = jj * delta
@@ -366,8 +365,11 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                             acc = acc * u + poly[i, j]
                         if has_harm:
                             acc = acc + (ac[i] * math.cos(w[i] * u) + as_[i] * math.sin(w[i] * u))
-                        ay[0, jj - lo_j] = abs(eps - acc * removed)
-                        ay[1, jj - lo_j] = abs(eps)
+                        y0, y1 = abs(eps - acc * removed), abs(eps)
+                        ay[0, jj - lo_j] = y0
+                        ay[1, jj - lo_j] = y1
+                        best0 = max(best0, y0)
+                        best1 = max(best1, y1)
                 else:
                     # y = Im(C exp(-lambda u)) / omega_d + S(u), S the smooth part of each
                     # measure; exp(-lambda u_j) and exp(jW u_j): one exponential every
@@ -383,9 +385,12 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                     for jj in range(lo_j, hi_j):
                         u = jj * delta
                         if phase_count == 0:
-                            decay = np.exp(-lam * u)
-                            if has_harm:
-                                wave = np.exp(1j * (w[i] * u))
+                            if jj == 0:  # exp(0), exactly
+                                decay, wave = 1.0 + 0.0j, 1.0 + 0.0j
+                            else:
+                                decay = np.exp(-lam * u)
+                                if has_harm:
+                                    wave = np.exp(1j * (w[i] * u))
                         else:
                             decay = decay * step
                             wave = wave * wstep
@@ -400,14 +405,16 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         if has_harm:
                             p0 = p0 + (cos0 * wave.real + sin0 * wave.imag)
                             p1 = p1 + (cos1 * wave.real + sin1 * wave.imag)
-                        ay[0, jj - lo_j] = abs(osc + p0)
-                        ay[1, jj - lo_j] = abs(osc + p1)
-                for t in range(size):
-                    best0 = max(best0, ay[0, t])
-                    best1 = max(best1, ay[1, t])
-                # candidates: local maxima within the segment, in the band of the best
+                        y0, y1 = abs(osc + p0), abs(osc + p1)
+                        ay[0, jj - lo_j] = y0
+                        ay[1, jj - lo_j] = y1
+                        best0 = max(best0, y0)
+                        best1 = max(best1, y1)
+                # candidates: local maxima within the segment, in the band of the best;
+                # the interpolation's sin and cos of the grid step's phase once a
+                # candidate needs them
                 phase = wd * delta
-                sin_phase, cos_phase = math.sin(phase), math.cos(phase) - 1.0
+                sin_phase, cos_phase, have_phase = 0.0, 0.0, False
                 for kind in range(2):
                     bound = band * (best0 if kind == 0 else best1)
                     n_cand, top = 0, -1
@@ -455,6 +462,10 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         hi_v = ay[kind, t + 1] if right else mid
                         shift = 0.0
                         if left and right and hi_v + lo_v - 2 * mid < 0:
+                            if not have_phase:
+                                sin_phase = math.sin(phase)
+                                cos_phase = math.cos(phase) - 1.0
+                                have_phase = True
                             shift = math.atan2(0.5 * (hi_v - lo_v) / sin_phase,
                                                0.5 * (hi_v + lo_v - 2 * mid) / cos_phase) / phase
                         start = uj + min(max(shift, -1.0), 1.0) * delta
