@@ -127,6 +127,10 @@ EXACT_PATH_VARIABLE = "MOTION_LAWS_EXACT_PATH"
 #: The values :data:`EXACT_PATH_VARIABLE` takes.
 EXACT_PATHS = ("numba", "numpy")
 
+#: The columns of :func:`vibration_graph`, in order (``residual_only`` keeps the first
+#: three); each table gets its own copy of the index.
+_GRAPH_COLUMNS = pd.Index(["tau", "damping_ratio", "residual", "during_motion", "peak_error"])
+
 #: Bytes the exact path holds per (mode, segment) state, measured.
 _STATE_BYTES = 110
 
@@ -1011,11 +1015,17 @@ def vibration_graph(
         residual = resp.residual
         if not residual_only:
             during, peak = resp.peaks()
-    data = {"tau": tau, "damping_ratio": zeta, "residual": residual / scale}
+    # one float block, columns in place: a frame built from a dict of columns costs
+    # several times the residual of a small graph
+    columns = _GRAPH_COLUMNS[:3] if residual_only else _GRAPH_COLUMNS.copy()
+    table = np.empty((tau.size, columns.size), order="F")
+    table[:, 0] = tau
+    table[:, 1] = zeta
+    np.divide(residual, scale, out=table[:, 2])
     if not residual_only:
-        data["during_motion"] = during / scale
-        data["peak_error"] = peak / scale
-    return pd.DataFrame(data)
+        np.divide(during, scale, out=table[:, 3])
+        np.divide(peak, scale, out=table[:, 4])
+    return pd.DataFrame(table, index=pd.RangeIndex(tau.size), columns=columns, copy=False)
 
 
 def vibration_graphs(
