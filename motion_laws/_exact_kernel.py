@@ -324,8 +324,8 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
             for kind in range(2):
                 if not special[i]:
                     reach[kind, i] = _bound(0.0, h[i], h[i], lam.real, swing[i],
-                                            smooth[i, kind], kk, has_harm, w[i],
-                                            wave_part[i, kind], scratch)
+                                            smooth, wave_part, i, kind, kk, has_harm, w[i],
+                                            scratch, -1.0)
                 elif taylor[i] and not has_harm:
                     reach[kind, i] = _series_bound(i, h[i], kind, removed, wd, tcoef, nterms,
                                                    poly, kk)
@@ -448,8 +448,8 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         best = best0 if kind == 0 else best1
                         if not special[i]:
                             limit = _bound(blo, bhi, h[i], lam.real, swing[i],
-                                           smooth[i, kind], kk, has_harm, w[i],
-                                           wave_part[i, kind], scratch)
+                                           smooth, wave_part, i, kind, kk, has_harm, w[i],
+                                           scratch, best * (1.0 + prune))
                         elif taylor[i] and not has_harm:
                             limit = _series_bound(i, min(max(bhi, 0.0), h[i]), kind, removed,
                                                   wd, tcoef, nterms, poly, kk)
@@ -482,7 +482,8 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
 
 
 @_hot
-def _bound(lo, hi, hi_end, decay_rate, swing, smooth, kk, has_harm, w, wave, scratch):
+def _bound(lo, hi, hi_end, decay_rate, swing, smooth, wave, i, kind, kk, has_harm, w,
+           scratch, enough):
     """An upper bound of ``|y|`` on ``[lo, hi]`` of a (non-special) segment.
 
     In the fast form ``y = Im(C exp(-lambda u)) / omega_d + S(u)``: the oscillation is
@@ -492,13 +493,16 @@ def _bound(lo, hi, hi_end, decay_rate, swing, smooth, kk, has_harm, w, wave, scr
     (alpha, beta, |W| R, R, phi)``), is bounded through the polynomial's Taylor
     coefficients ``b_n`` at the centre ``u_c`` of the bracket (half-width ``d``):
     ``|S(u_c)| + sum_n |b_n| d^n + d |W| R``, or ``|b_0| + sum_n |b_n| d^n`` plus the
-    harmonic's largest value on the bracket, whichever is smaller.
+    harmonic's largest value on the bracket, whichever is smaller. ``smooth[i, kind]``
+    and ``wave[i, kind]`` are read in place (a slice passed in would count references).
+    With a harmonic, the first form alone is returned when it is at most ``enough``
+    (a caller that only compares the bound with ``enough`` decides the same).
     """
     lo = min(max(lo, 0.0), hi_end)
     hi = min(max(hi, 0.0), hi_end)
     uc, d = 0.5 * (lo + hi), 0.5 * (hi - lo)
     for j in range(kk):
-        scratch[j] = smooth[j]
+        scratch[j] = smooth[i, kind, j]
     # Taylor shift to u_c: after pass n, scratch[n] is the n-th coefficient at u_c
     for n in range(kk):
         for j in range(kk - 2, n - 1, -1):
@@ -510,21 +514,28 @@ def _bound(lo, hi, hi_end, decay_rate, swing, smooth, kk, has_harm, w, wave, scr
         dpow *= d
         total += abs(scratch[n]) * dpow
     smooth_max = abs(base) + total
-    if has_harm:
-        # |S| <= |S(u_c)| + remainder + d |W| R, or the polynomial's bound plus the
-        # harmonic's largest value on the bracket, R cos(W u - phi): R if a crest
-        # W u - phi = k pi lies inside, else the larger end
-        at_centre = abs(base + wave[0] * math.cos(w * uc) + wave[1] * math.sin(w * uc))
-        theta_lo, theta_hi = w * lo - wave[4], w * hi - wave[4]
-        if theta_lo > theta_hi:
-            theta_lo, theta_hi = theta_hi, theta_lo
-        if math.floor(theta_hi / math.pi) > math.floor(theta_lo / math.pi):
-            wave_max = wave[3]
-        else:
-            wave_max = wave[3] * max(abs(math.cos(theta_lo)), abs(math.cos(theta_hi)))
-        smooth_max = min(at_centre + total + d * wave[2], smooth_max + wave_max)
     envelope = swing if decay_rate == 0.0 else swing * math.exp(-decay_rate * lo)
-    return envelope + smooth_max
+    if not has_harm:
+        return envelope + smooth_max
+    # |S| <= the polynomial's bound plus the harmonic's largest value on the bracket,
+    # R cos(W u - phi): R if a crest W u - phi = k pi lies inside, else the larger
+    # end; or |S(u_c)| + remainder + d |W| R, whichever is smaller. The first is
+    # returned alone when it is already at most ``enough`` (a caller's threshold:
+    # rounding is monotone, so it is at most ``enough`` exactly when the smaller
+    # of the two would be)
+    theta_lo, theta_hi = w * lo - wave[i, kind, 4], w * hi - wave[i, kind, 4]
+    if theta_lo > theta_hi:
+        theta_lo, theta_hi = theta_hi, theta_lo
+    if math.floor(theta_hi / math.pi) > math.floor(theta_lo / math.pi):
+        wave_max = wave[i, kind, 3]
+    else:
+        wave_max = wave[i, kind, 3] * max(abs(math.cos(theta_lo)), abs(math.cos(theta_hi)))
+    first = envelope + (smooth_max + wave_max)
+    if first <= enough:
+        return first
+    at_centre = abs(base + wave[i, kind, 0] * math.cos(w * uc)
+                    + wave[i, kind, 1] * math.sin(w * uc))
+    return envelope + min(at_centre + total + d * wave[i, kind, 2], smooth_max + wave_max)
 
 
 @_helper
