@@ -80,28 +80,34 @@ def _state(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has_harm
            g1, g2, e):
     """``q`` on segment ``i`` at local time ``u`` (``_Points.state``); ``e`` is
     ``exp(jWu)`` of the segment's harmonic (read only if ``has_harm``)."""
+    # the polynomials' Horner steps by a real u, part by part: what the complex
+    # steps give, to the sign of a zero, at half the multiplications
     if not special[i]:
-        q = r[i, kk - 1]
+        q_re, q_im = r[i, kk - 1].real, r[i, kk - 1].imag
         for j in range(kk - 2, -1, -1):
-            q = q * u + r[i, j]
-        q = np.exp(-lam * u) * c[i] + q
+            q_re = q_re * u + r[i, j].real
+            q_im = q_im * u + r[i, j].imag
+        q = np.exp(-lam * u) * c[i] + complex(q_re, q_im)
         if has_harm:
             q = q + g1[i] * e + g2[i] * e.conjugate()
         return q
     # _Response._q_careful
     if taylor[i]:
-        value = 0.0j
+        v_re, v_im = 0.0, 0.0
         for j in range(nterms, -1, -1):
-            value = value * u + tcoef[i, j]
+            v_re = v_re * u + tcoef[i, j].real
+            v_im = v_im * u + tcoef[i, j].imag
+        value = complex(v_re, v_im)
         if not has_harm:
             return value
         decay = np.exp(-lam * u)
     else:
         decay = np.exp(-lam * u)
-        rp = 0.0j
+        p_re, p_im = 0.0, 0.0
         for j in range(kk - 1, -1, -1):
-            rp = rp * u + r[i, j]
-        value = decay * (starts[i] - r[i, 0]) + rp
+            p_re = p_re * u + r[i, j].real
+            p_im = p_im * u + r[i, j].imag
+        value = decay * (starts[i] - r[i, 0]) + complex(p_re, p_im)
     if has_harm:
         fi = f[i]
         value = value + decay * u * (
@@ -356,10 +362,21 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                 b = min(count, a + _RUN)
                 lo_j, hi_j = max(a - 1, 0), min(b + 1, count)
                 if special[i]:
+                    series = taylor[i] and not has_harm
                     for jj in range(lo_j, hi_j):
                         u = jj * delta
-                        eps = _state_call(i, u, lam, c, r, kk, special, taylor, tcoef, nterms,
-                                          starts, has_harm, w, f, g1, g2).imag * inv_wd
+                        if series:
+                            # Im q of the series alone: the imaginary parts of its
+                            # complex Horner steps (times a real u) are these, to the
+                            # sign of a zero
+                            q_im = 0.0
+                            for j in range(nterms, -1, -1):
+                                q_im = q_im * u + tcoef[i, j].imag
+                            eps = q_im * inv_wd
+                        else:
+                            eps = _state_call(i, u, lam, c, r, kk, special, taylor, tcoef,
+                                              nterms, starts, has_harm, w, f, g1, g2
+                                              ).imag * inv_wd
                         acc = 0.0
                         for j in range(kk - 1, -1, -1):
                             acc = acc * u + poly[i, j]
