@@ -127,6 +127,28 @@ def _state_call(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has
 
 
 @_hot
+def _divisor(b):
+    """The constants of a complex division by ``b`` (CPython's ``_Py_c_quot``, which
+    numba runs): whether it divides by the real part, the ratio of the parts and
+    the denominator."""
+    if abs(b.real) >= abs(b.imag):
+        ratio = b.imag / b.real
+        return True, ratio, b.real + b.imag * ratio
+    ratio = b.real / b.imag
+    return False, ratio, b.real * ratio + b.imag
+
+
+@_hot
+def _over_lam(a, by_real, ratio, denom):
+    """``a / lambda`` with the constants of :func:`_divisor` of ``lambda``: the same numbers as
+    the complex division, without recomputing them for each numerator (a NaN
+    divisor, which the division would catch, cannot occur: ``lambda`` is a pole)."""
+    if by_real:
+        return complex((a.real + a.imag * ratio) / denom, (a.imag - a.real * ratio) / denom)
+    return complex((a.real * ratio + a.imag) / denom, (a.imag * ratio - a.real) / denom)
+
+
+@_hot
 def _accel3(poly, i, kk, u, has_harm, w, ac, as_, cw, sw):
     """The acceleration and its first two derivatives (``_acceleration_at``); ``cw``,
     ``sw`` are ``cos(Wu)``, ``sin(Wu)`` (read only if ``has_harm``)."""
@@ -264,11 +286,12 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
         wd = om * math.sqrt(1.0 - ze * ze)
         lam = complex(ze * om, -wd)
         alam = abs(lam)
+        by_real, ratio, denom = _divisor(lam)
         xmax = -1.0
         for i in range(m):
             nxt = 0.0j
             for j in range(kk - 1, -1, -1):
-                nxt = (poly[i, j] - (j + 1) * nxt) / lam
+                nxt = _over_lam(poly[i, j] - (j + 1) * nxt, by_real, ratio, denom)
                 r[i, j] = nxt
             x = alam * h[i]
             taylor[i] = degree[i] >= 0 and x < radii[max(degree[i], 0)]
