@@ -195,3 +195,62 @@ def test_without_numba_the_numpy_path_serves():
                          check=True, env=env)
     assert out.stdout.split() == ["True", "False"]
 
+
+
+def test_the_graph_table_is_the_same_on_both_paths(monkeypatch):
+    """One float column per documented name, a plain row index, and a column index of
+    its own (renaming one table's columns leaves the next table alone)."""
+    law = ml.bench_laws()["jerk_limited"]
+    names = ["tau", "damping_ratio", "residual", "during_motion", "peak_error"]
+    for residual_only, columns in ((False, names), (True, names[:3])):
+        old, new = both_paths(monkeypatch, lambda r=residual_only: ml.vibration_graph(
+            law, [0.5, 2.0, 3.5], [0.0, 0.1], residual_only=r))
+        for frame in (old, new):
+            assert list(frame.columns) == columns
+            assert all(dtype == np.float64 for dtype in frame.dtypes)
+            assert list(frame.index) == list(range(6))
+        np.testing.assert_array_equal(old[["tau", "damping_ratio"]], new[["tau", "damping_ratio"]])
+    old.columns.name = "renamed"
+    assert ml.vibration_graph(law, [1.0]).columns.name is None
+
+
+def test_the_division_by_the_pole_is_the_complex_division():
+    """The kernel's division by lambda with its constants computed once: bit for bit
+    what the complex division gives, on both of its branches."""
+    from motion_laws import _exact_kernel as kernel
+
+    divide = kernel._jit(lambda x, y: x / y)
+    rng = np.random.default_rng(5)
+    for _ in range(200):
+        omega, zeta = 10 ** rng.uniform(-3, 6), rng.choice([0.0, rng.uniform(0, 0.999)])
+        lam = complex(zeta * omega, -omega * np.sqrt(1 - zeta**2))
+        by_real, ratio, denom = kernel._divisor(lam)
+        assert by_real == (abs(lam.real) >= abs(lam.imag))
+        for a in (complex(*rng.normal(size=2) * 10 ** rng.uniform(-8, 8, 2)), 1.0 + 0j):
+            got = kernel._over_lam(a, by_real, ratio, denom)
+            want = divide(a, lam)
+            assert (got.real, got.imag) == (want.real, want.imag)
+
+
+def test_a_harmonic_bound_cut_short_decides_the_same():
+    """``_bound`` with a threshold ``enough`` returns at most ``enough`` exactly when
+    the full bound (threshold -1) is at most ``enough``, and never below it."""
+    from motion_laws import _exact_kernel as kernel
+
+    rng = np.random.default_rng(11)
+    kk = 4
+    for _ in range(300):
+        smooth = rng.normal(size=(1, 2, kk)) * 10.0 ** -np.arange(kk)
+        alpha, beta = rng.normal(size=2)
+        w = rng.uniform(1, 50)
+        amplitude = float(np.hypot(alpha, beta))
+        wave = np.array([[[alpha, beta, w * amplitude, amplitude, np.arctan2(beta, alpha)]] * 2])
+        lo = rng.uniform(0, 1)
+        hi = lo + rng.uniform(0, 0.5)
+        args = (lo, hi, 2.0, rng.choice([0.0, 0.3]), rng.uniform(0, 2), smooth, wave, 0, 1,
+                kk, True, w, np.empty(kk))
+        full = kernel._bound(*args, -1.0)
+        for enough in (0.5 * full, full, full * (1 + 1e-14), 2 * full, rng.uniform(0, 2 * full)):
+            cut = kernel._bound(*args, enough)
+            assert cut >= full
+            assert (cut <= enough) == (full <= enough)
