@@ -80,28 +80,34 @@ def _state(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has_harm
            g1, g2, e):
     """``q`` on segment ``i`` at local time ``u`` (``_Points.state``); ``e`` is
     ``exp(jWu)`` of the segment's harmonic (read only if ``has_harm``)."""
+    # the polynomials' Horner steps by a real u, part by part: what the complex
+    # steps give, to the sign of a zero, at half the multiplications
     if not special[i]:
-        q = r[i, kk - 1]
+        q_re, q_im = r[i, kk - 1].real, r[i, kk - 1].imag
         for j in range(kk - 2, -1, -1):
-            q = q * u + r[i, j]
-        q = np.exp(-lam * u) * c[i] + q
+            q_re = q_re * u + r[i, j].real
+            q_im = q_im * u + r[i, j].imag
+        q = np.exp(-lam * u) * c[i] + complex(q_re, q_im)
         if has_harm:
             q = q + g1[i] * e + g2[i] * e.conjugate()
         return q
     # _Response._q_careful
     if taylor[i]:
-        value = 0.0j
+        v_re, v_im = 0.0, 0.0
         for j in range(nterms, -1, -1):
-            value = value * u + tcoef[i, j]
+            v_re = v_re * u + tcoef[i, j].real
+            v_im = v_im * u + tcoef[i, j].imag
+        value = complex(v_re, v_im)
         if not has_harm:
             return value
         decay = np.exp(-lam * u)
     else:
         decay = np.exp(-lam * u)
-        rp = 0.0j
+        p_re, p_im = 0.0, 0.0
         for j in range(kk - 1, -1, -1):
-            rp = rp * u + r[i, j]
-        value = decay * (starts[i] - r[i, 0]) + rp
+            p_re = p_re * u + r[i, j].real
+            p_im = p_im * u + r[i, j].imag
+        value = decay * (starts[i] - r[i, 0]) + complex(p_re, p_im)
     if has_harm:
         fi = f[i]
         value = value + decay * u * (
@@ -118,6 +124,28 @@ def _state_call(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has
     e = np.exp(1j * (w[i] * u)) if has_harm else 0j
     return _state(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has_harm, w, f,
                   g1, g2, e)
+
+
+@_hot
+def _divisor(b):
+    """The constants of a complex division by ``b`` (CPython's ``_Py_c_quot``, which
+    numba runs): whether it divides by the real part, the ratio of the parts and
+    the denominator."""
+    if abs(b.real) >= abs(b.imag):
+        ratio = b.imag / b.real
+        return True, ratio, b.real + b.imag * ratio
+    ratio = b.real / b.imag
+    return False, ratio, b.real * ratio + b.imag
+
+
+@_hot
+def _over_lam(a, by_real, ratio, denom):
+    """``a / lambda`` with the constants of :func:`_divisor` of ``lambda``: the same numbers as
+    the complex division, without recomputing them for each numerator (a NaN
+    divisor, which the division would catch, cannot occur: ``lambda`` is a pole)."""
+    if by_real:
+        return complex((a.real + a.imag * ratio) / denom, (a.imag - a.real * ratio) / denom)
+    return complex((a.real * ratio + a.imag) / denom, (a.imag * ratio - a.real) / denom)
 
 
 @_hot
@@ -258,11 +286,12 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
         wd = om * math.sqrt(1.0 - ze * ze)
         lam = complex(ze * om, -wd)
         alam = abs(lam)
+        by_real, ratio, denom = _divisor(lam)
         xmax = -1.0
         for i in range(m):
             nxt = 0.0j
             for j in range(kk - 1, -1, -1):
-                nxt = (poly[i, j] - (j + 1) * nxt) / lam
+                nxt = _over_lam(poly[i, j] - (j + 1) * nxt, by_real, ratio, denom)
                 r[i, j] = nxt
             x = alam * h[i]
             taylor[i] = degree[i] >= 0 and x < radii[max(degree[i], 0)]
@@ -324,8 +353,8 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
             for kind in range(2):
                 if not special[i]:
                     reach[kind, i] = _bound(0.0, h[i], h[i], lam.real, swing[i],
-                                            smooth[i, kind], kk, has_harm, w[i],
-                                            wave_part[i, kind], scratch)
+                                            smooth, wave_part, i, kind, kk, has_harm, w[i],
+                                            scratch, -1.0)
                 elif taylor[i] and not has_harm:
                     reach[kind, i] = _series_bound(i, h[i], kind, removed, wd, tcoef, nterms,
                                                    poly, kk)
@@ -355,19 +384,32 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
             for a in range(0, count, _RUN):
                 b = min(count, a + _RUN)
                 lo_j, hi_j = max(a - 1, 0), min(b + 1, count)
-                size = hi_j - lo_j
                 if special[i]:
+                    series = taylor[i] and not has_harm
                     for jj in range(lo_j, hi_j):
                         u = jj * delta
-                        eps = _state_call(i, u, lam, c, r, kk, special, taylor, tcoef, nterms,
-                                          starts, has_harm, w, f, g1, g2).imag * inv_wd
+                        if series:
+                            # Im q of the series alone: the imaginary parts of its
+                            # complex Horner steps (times a real u) are these, to the
+                            # sign of a zero
+                            q_im = 0.0
+                            for j in range(nterms, -1, -1):
+                                q_im = q_im * u + tcoef[i, j].imag
+                            eps = q_im * inv_wd
+                        else:
+                            eps = _state_call(i, u, lam, c, r, kk, special, taylor, tcoef,
+                                              nterms, starts, has_harm, w, f, g1, g2
+                                              ).imag * inv_wd
                         acc = 0.0
                         for j in range(kk - 1, -1, -1):
                             acc = acc * u + poly[i, j]
                         if has_harm:
                             acc = acc + (ac[i] * math.cos(w[i] * u) + as_[i] * math.sin(w[i] * u))
-                        ay[0, jj - lo_j] = abs(eps - acc * removed)
-                        ay[1, jj - lo_j] = abs(eps)
+                        y0, y1 = abs(eps - acc * removed), abs(eps)
+                        ay[0, jj - lo_j] = y0
+                        ay[1, jj - lo_j] = y1
+                        best0 = max(best0, y0)
+                        best1 = max(best1, y1)
                 else:
                     # y = Im(C exp(-lambda u)) / omega_d + S(u), S the smooth part of each
                     # measure; exp(-lambda u_j) and exp(jW u_j): one exponential every
@@ -383,9 +425,12 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                     for jj in range(lo_j, hi_j):
                         u = jj * delta
                         if phase_count == 0:
-                            decay = np.exp(-lam * u)
-                            if has_harm:
-                                wave = np.exp(1j * (w[i] * u))
+                            if jj == 0:  # exp(0), exactly
+                                decay, wave = 1.0 + 0.0j, 1.0 + 0.0j
+                            else:
+                                decay = np.exp(-lam * u)
+                                if has_harm:
+                                    wave = np.exp(1j * (w[i] * u))
                         else:
                             decay = decay * step
                             wave = wave * wstep
@@ -400,14 +445,16 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         if has_harm:
                             p0 = p0 + (cos0 * wave.real + sin0 * wave.imag)
                             p1 = p1 + (cos1 * wave.real + sin1 * wave.imag)
-                        ay[0, jj - lo_j] = abs(osc + p0)
-                        ay[1, jj - lo_j] = abs(osc + p1)
-                for t in range(size):
-                    best0 = max(best0, ay[0, t])
-                    best1 = max(best1, ay[1, t])
-                # candidates: local maxima within the segment, in the band of the best
+                        y0, y1 = abs(osc + p0), abs(osc + p1)
+                        ay[0, jj - lo_j] = y0
+                        ay[1, jj - lo_j] = y1
+                        best0 = max(best0, y0)
+                        best1 = max(best1, y1)
+                # candidates: local maxima within the segment, in the band of the best;
+                # the interpolation's sin and cos of the grid step's phase once a
+                # candidate needs them
                 phase = wd * delta
-                sin_phase, cos_phase = math.sin(phase), math.cos(phase) - 1.0
+                sin_phase, cos_phase, have_phase = 0.0, 0.0, False
                 for kind in range(2):
                     bound = band * (best0 if kind == 0 else best1)
                     n_cand, top = 0, -1
@@ -441,8 +488,8 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         best = best0 if kind == 0 else best1
                         if not special[i]:
                             limit = _bound(blo, bhi, h[i], lam.real, swing[i],
-                                           smooth[i, kind], kk, has_harm, w[i],
-                                           wave_part[i, kind], scratch)
+                                           smooth, wave_part, i, kind, kk, has_harm, w[i],
+                                           scratch, best * (1.0 + prune))
                         elif taylor[i] and not has_harm:
                             limit = _series_bound(i, min(max(bhi, 0.0), h[i]), kind, removed,
                                                   wd, tcoef, nterms, poly, kk)
@@ -455,6 +502,10 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         hi_v = ay[kind, t + 1] if right else mid
                         shift = 0.0
                         if left and right and hi_v + lo_v - 2 * mid < 0:
+                            if not have_phase:
+                                sin_phase = math.sin(phase)
+                                cos_phase = math.cos(phase) - 1.0
+                                have_phase = True
                             shift = math.atan2(0.5 * (hi_v - lo_v) / sin_phase,
                                                0.5 * (hi_v + lo_v - 2 * mid) / cos_phase) / phase
                         start = uj + min(max(shift, -1.0), 1.0) * delta
@@ -471,7 +522,8 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
 
 
 @_hot
-def _bound(lo, hi, hi_end, decay_rate, swing, smooth, kk, has_harm, w, wave, scratch):
+def _bound(lo, hi, hi_end, decay_rate, swing, smooth, wave, i, kind, kk, has_harm, w,
+           scratch, enough):
     """An upper bound of ``|y|`` on ``[lo, hi]`` of a (non-special) segment.
 
     In the fast form ``y = Im(C exp(-lambda u)) / omega_d + S(u)``: the oscillation is
@@ -481,13 +533,16 @@ def _bound(lo, hi, hi_end, decay_rate, swing, smooth, kk, has_harm, w, wave, scr
     (alpha, beta, |W| R, R, phi)``), is bounded through the polynomial's Taylor
     coefficients ``b_n`` at the centre ``u_c`` of the bracket (half-width ``d``):
     ``|S(u_c)| + sum_n |b_n| d^n + d |W| R``, or ``|b_0| + sum_n |b_n| d^n`` plus the
-    harmonic's largest value on the bracket, whichever is smaller.
+    harmonic's largest value on the bracket, whichever is smaller. ``smooth[i, kind]``
+    and ``wave[i, kind]`` are read in place (a slice passed in would count references).
+    With a harmonic, the first form alone is returned when it is at most ``enough``
+    (a caller that only compares the bound with ``enough`` decides the same).
     """
     lo = min(max(lo, 0.0), hi_end)
     hi = min(max(hi, 0.0), hi_end)
     uc, d = 0.5 * (lo + hi), 0.5 * (hi - lo)
     for j in range(kk):
-        scratch[j] = smooth[j]
+        scratch[j] = smooth[i, kind, j]
     # Taylor shift to u_c: after pass n, scratch[n] is the n-th coefficient at u_c
     for n in range(kk):
         for j in range(kk - 2, n - 1, -1):
@@ -499,21 +554,28 @@ def _bound(lo, hi, hi_end, decay_rate, swing, smooth, kk, has_harm, w, wave, scr
         dpow *= d
         total += abs(scratch[n]) * dpow
     smooth_max = abs(base) + total
-    if has_harm:
-        # |S| <= |S(u_c)| + remainder + d |W| R, or the polynomial's bound plus the
-        # harmonic's largest value on the bracket, R cos(W u - phi): R if a crest
-        # W u - phi = k pi lies inside, else the larger end
-        at_centre = abs(base + wave[0] * math.cos(w * uc) + wave[1] * math.sin(w * uc))
-        theta_lo, theta_hi = w * lo - wave[4], w * hi - wave[4]
-        if theta_lo > theta_hi:
-            theta_lo, theta_hi = theta_hi, theta_lo
-        if math.floor(theta_hi / math.pi) > math.floor(theta_lo / math.pi):
-            wave_max = wave[3]
-        else:
-            wave_max = wave[3] * max(abs(math.cos(theta_lo)), abs(math.cos(theta_hi)))
-        smooth_max = min(at_centre + total + d * wave[2], smooth_max + wave_max)
     envelope = swing if decay_rate == 0.0 else swing * math.exp(-decay_rate * lo)
-    return envelope + smooth_max
+    if not has_harm:
+        return envelope + smooth_max
+    # |S| <= the polynomial's bound plus the harmonic's largest value on the bracket,
+    # R cos(W u - phi): R if a crest W u - phi = k pi lies inside, else the larger
+    # end; or |S(u_c)| + remainder + d |W| R, whichever is smaller. The first is
+    # returned alone when it is already at most ``enough`` (a caller's threshold:
+    # rounding is monotone, so it is at most ``enough`` exactly when the smaller
+    # of the two would be)
+    theta_lo, theta_hi = w * lo - wave[i, kind, 4], w * hi - wave[i, kind, 4]
+    if theta_lo > theta_hi:
+        theta_lo, theta_hi = theta_hi, theta_lo
+    if math.floor(theta_hi / math.pi) > math.floor(theta_lo / math.pi):
+        wave_max = wave[i, kind, 3]
+    else:
+        wave_max = wave[i, kind, 3] * max(abs(math.cos(theta_lo)), abs(math.cos(theta_hi)))
+    first = envelope + (smooth_max + wave_max)
+    if first <= enough:
+        return first
+    at_centre = abs(base + wave[i, kind, 0] * math.cos(w * uc)
+                    + wave[i, kind, 1] * math.sin(w * uc))
+    return envelope + min(at_centre + total + d * wave[i, kind, 2], smooth_max + wave_max)
 
 
 @_helper
