@@ -17,15 +17,11 @@ per design) and by numpy driven from Python, so the ratio carries over between m
 
 from __future__ import annotations
 
-import statistics
-
-import control
 import pytest
-from bench_timing import wall_times
+from bench_timing import bench_simulation_time, timings
 
-from motion_laws import BENCH, FlexibleMode, simulate
+from motion_laws import BENCH, FlexibleMode
 from motion_laws.optimal import design_vibration_free
-from motion_laws.tuning import tuned_jerk_limited
 
 #: 1 s target / 11 ms per bench simulation on the reference machine.
 ONE_MODE_RATIO = 90.0
@@ -35,28 +31,10 @@ BASELINE_SIMULATIONS = 20
 MODE = FlexibleMode(BENCH.frequency, 0.05)
 
 
-def timings(fn, repeats: int, warm_up: bool = True) -> tuple[float, float]:
-    """Median and worst wall time of ``repeats`` calls of ``fn`` (s)."""
-    if warm_up:
-        fn()
-    runs = wall_times(fn, repeats)
-    return statistics.median(runs), max(runs)
-
-
 @pytest.fixture(scope="module")
 def one_simulation() -> float:
     """Median time (s) of one forced_response call of the bench move."""
-    law = tuned_jerk_limited(BENCH.distance, MODE, a_max=BENCH.a_max, v_max=BENCH.v_max)
-    template = simulate(law, MODE)
-    timepts, x_ref = template.time, template.inputs[0]
-    system = MODE.load_ss
-
-    def batch():
-        for _ in range(BASELINE_SIMULATIONS):
-            control.forced_response(system, timepts, inputs=x_ref)
-
-    median, _ = timings(batch, 3)
-    return median / BASELINE_SIMULATIONS
+    return bench_simulation_time(MODE, BASELINE_SIMULATIONS)
 
 
 def _record(benchmark, found, median, worst, baseline):

@@ -31,14 +31,13 @@ from __future__ import annotations
 
 import statistics
 
-import control
 import numpy as np
 import pytest
-from bench_timing import wall_times
+from bench_timing import bench_simulation_time, timings, wall_times
 
-from motion_laws import BENCH, FlexibleMode, simulate
+from motion_laws import BENCH, FlexibleMode
 from motion_laws.shapers import SHAPERS, residual_fraction, robustness_map
-from motion_laws.tuning import recommend, tuned_jerk_limited
+from motion_laws.tuning import recommend
 
 #: 0.5 s target / 1.1 s for 100 bench simulations on the reference machine.
 RECOMMEND_RATIO = 0.45
@@ -52,27 +51,10 @@ BASELINE_SIMULATIONS = 20  # timed, then scaled to 100
 MODE = FlexibleMode(BENCH.frequency, 0.05)
 
 
-def timings(fn, repeats: int) -> tuple[float, float]:
-    """Median and worst wall time of ``repeats`` calls of ``fn`` (s), after one warm-up."""
-    fn()
-    runs = wall_times(fn, repeats)
-    return statistics.median(runs), max(runs)
-
-
 @pytest.fixture(scope="module")
 def hundred_simulations() -> float:
     """Median time (s) of 100 forced_response calls of the bench move."""
-    law = tuned_jerk_limited(BENCH.distance, MODE, a_max=BENCH.a_max, v_max=BENCH.v_max)
-    template = simulate(law, MODE)
-    timepts, x_ref = template.time, template.inputs[0]
-    system = MODE.load_ss
-
-    def batch():
-        for _ in range(BASELINE_SIMULATIONS):
-            control.forced_response(system, timepts, inputs=x_ref)
-
-    median, _ = timings(batch, 3)
-    return median * 100 / BASELINE_SIMULATIONS
+    return 100 * bench_simulation_time(MODE, BASELINE_SIMULATIONS)
 
 
 @pytest.mark.parametrize("uncertainty", [0.0, 0.1])
