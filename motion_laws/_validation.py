@@ -28,6 +28,7 @@ __all__ = [
     "ParameterTypeError",
     "as_float_array",
     "check_choice",
+    "check_complex",
     "check_distance",
     "check_finite",
     "check_flag",
@@ -119,6 +120,19 @@ def _first_bad(arr: np.ndarray, bad: np.ndarray) -> float:
 
 def _out(arr: np.ndarray) -> np.ndarray | float:
     return float(arr) if arr.ndim == 0 else arr
+
+
+def check_complex(name: str, value: object, *, what: str = "complex numbers") -> np.ndarray:
+    """``value`` as a finite complex array (any shape); anything else raises naming
+    ``name`` and what it must be."""
+    try:
+        arr = np.asarray(value, dtype=complex)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be {what}, got {value!r}") from None
+    bad = ~np.isfinite(arr)
+    if bad.any():
+        raise ParameterError(f"{name} must be finite, got {complex(arr[bad].flat[0])!r}")
+    return arr
 
 
 @overload

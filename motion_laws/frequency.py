@@ -45,7 +45,7 @@ from typing import cast
 import numpy as np
 import pandas as pd
 
-from ._validation import ParameterError, check_nonnegative
+from ._validation import ParameterError, check_complex, check_nonnegative
 from .axis import FlexibleMode, TwoMassAxis, mode_of
 from .law import DERIVATIVE_NAMES, MAX_ORDER, Law, check_law, check_order
 
@@ -357,17 +357,6 @@ def _transform_chunk(
     return total
 
 
-def _as_complex(name: str, value: object) -> np.ndarray:
-    try:
-        arr = np.asarray(value, dtype=complex)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be complex numbers, got {value!r}") from None
-    bad = ~np.isfinite(arr)
-    if bad.any():
-        raise ParameterError(f"{name} must be finite, got {complex(arr[bad].flat[0])!r}")
-    return arr
-
-
 def _result(values: np.ndarray, shape: tuple[int, ...]) -> np.ndarray | complex:
     values = values.reshape(shape)
     return complex(values) if values.ndim == 0 else values
@@ -412,7 +401,7 @@ def laplace_transform(law: Law, s: object, *, order: int = 2) -> np.ndarray | co
     """
     law = check_law(law)
     order = check_order(order)
-    arr = _as_complex("s", s)
+    arr = check_complex("s", s)
     return _result(_transform(law, arr.reshape(-1), order), arr.shape)
 
 

@@ -12,6 +12,7 @@ from .._impulses import ImpulseSequence, transfer
 from .._validation import (
     ParameterError,
     check_choice,
+    check_complex,
     check_finite,
     check_in_range,
     check_limit,
@@ -175,13 +176,7 @@ class Shaper(ImpulseSequence):
         ``F(0) = 1`` exactly and there is no ``0/0``. ``F`` grows like
         ``exp(|Re s| t)`` in the left half-plane; far there it overflows.
         """
-        try:
-            s_arr = np.asarray(s, dtype=complex)
-        except (TypeError, ValueError):
-            raise ParameterError(f"s must be a complex number, got {s!r}") from None
-        bad = ~np.isfinite(s_arr)
-        if bad.any():
-            raise ParameterError(f"s must be finite, got {complex(s_arr[bad].flat[0])!r}")
+        s_arr = check_complex("s", s, what="a complex number")
         out = transfer(self.amplitudes, self.times, self.box_widths, s_arr)
         return complex(out) if out.ndim == 0 else out
 
