@@ -322,6 +322,21 @@ def _compiled(
     return residual, during, peak
 
 
+def _exact(
+    law: Law, omega: np.ndarray, zeta: np.ndarray, peaks: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(residual, during_motion, peak_error)`` of the members ``(omega, zeta)`` by the
+    implementation :data:`EXACT_PATH_VARIABLE` chooses (the maxima zero unless ``peaks``)."""
+    kernel = _kernel()
+    if kernel is not None:
+        return _compiled(kernel, law, omega, zeta, peaks)
+    resp = _Response(law, omega, zeta)
+    if not peaks:
+        return resp.residual, np.zeros(omega.size), np.zeros(omega.size)
+    during, peak = resp.peaks()
+    return resp.residual, during, peak
+
+
 def _grid_counts(h: np.ndarray, harm: np.ndarray | None, w_grid: float) -> list[int]:
     """Grid points of each segment (lengths ``h``) for modes up to ``w_grid`` (rad/s):
     at least ``_GRID_PER_PERIOD`` per period of the mode or of a faster harmonic."""
@@ -816,14 +831,8 @@ def vibration(
         return Vibration(0.0, 0.0, 0.0)
     max_grid_points = check_integer("max_grid_points", max_grid_points, minimum=1)
     omega, zeta = np.array([mode.omega_n]), np.array([mode.damping_ratio])
-    kernel = _kernel()
     _check_grid(law, omega, max_grid_points, "max_grid_points")
-    if kernel is not None:
-        residual, during, peak = _compiled(kernel, law, omega, zeta, True)
-    else:
-        resp = _Response(law, omega, zeta)
-        residual = resp.residual
-        during, peak = resp.peaks()
+    residual, during, peak = _exact(law, omega, zeta, True)
     return Vibration(float(residual[0]), float(during[0]), float(peak[0]))
 
 
@@ -916,11 +925,7 @@ def residual_vibration(
     if law.n_segments == 0 or f.size == 0:
         return np.zeros(f.shape)
     _check_states(law, f.size, max_states, "max_states")
-    omega = 2.0 * math.pi * f.ravel()
-    kernel = _kernel()
-    if kernel is not None:
-        return _compiled(kernel, law, omega, z.ravel(), False)[0].reshape(f.shape)
-    return _Response(law, omega, z.ravel()).residual.reshape(f.shape)
+    return _exact(law, 2.0 * math.pi * f.ravel(), z.ravel(), False)[0].reshape(f.shape)
 
 
 def damping_blocks(
@@ -1007,14 +1012,7 @@ def vibration_graph(
     omega = 2 * math.pi * tau / law.duration
     if not residual_only:
         _check_grid(law, omega, max_grid_points, "max_grid_points", ", or use residual_only=True")
-    kernel = _kernel()
-    if kernel is not None:
-        residual, during, peak = _compiled(kernel, law, omega, zeta, not residual_only)
-    else:
-        resp = _Response(law, omega, zeta)
-        residual = resp.residual
-        if not residual_only:
-            during, peak = resp.peaks()
+    residual, during, peak = _exact(law, omega, zeta, not residual_only)
     # one float block, columns in place: a frame built from a dict of columns costs
     # several times the residual of a small graph
     columns = _GRAPH_COLUMNS[:3] if residual_only else _GRAPH_COLUMNS.copy()
