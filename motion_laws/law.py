@@ -138,11 +138,8 @@ def _breaks(durations: Sequence[float]) -> list[float]:
     breaks = [0.0]
     b = 0.0
     for h in durations:
-        nb = b + h
-        while nb - b > h:
-            nb = math.nextafter(nb, -math.inf)
-        breaks.append(nb)
-        b = nb
+        b = _round_down(b, b + h, h)
+        breaks.append(b)
     return breaks
 
 
