@@ -17,7 +17,11 @@ candidate stops at its own convergence. And two kinds of work the numpy path doe
 are passed over where an upper bound shows they cannot raise a maximum by more
 than ``1e-14`` of it: the segments, taken by decreasing bound, and the candidates
 of a segment after its highest (see ``vibration._PRUNE_TOL``); peaks of the same
-height are then polished once.
+height are then polished once. A candidate is first held to the quadratic through
+its three grid values plus ``M3 delta^3 / (9 sqrt 3)``, ``M3`` a bound of ``|y'''|``
+on its segment (``_interpolation_bound``; no transcendental function), then to the
+envelope bound ``_bound``, and once a segment's own bound is reached its remaining
+candidates are passed over together.
 """
 
 from __future__ import annotations
@@ -278,6 +282,7 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
     wave_part = np.zeros((m, 2, 5))
     swing = np.empty(m)
     reach = np.empty((2, m))
+    third = np.empty((2, m))
     key = np.empty(m)
     order = np.empty(m, dtype=np.int64)
     two_pi = 2 * math.pi
@@ -350,6 +355,15 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                     wave_part[i, kind, 4] = math.atan2(wave_part[i, kind, 1],
                                                        wave_part[i, kind, 0])
             swing[i] = abs(c[i]) / wd
+            # a bound of |y'''| on the segment: the oscillation's omega^3 swing, the
+            # polynomial's terms at u = h and the harmonic's |W|^3 R
+            for kind in range(2):
+                bound3 = om**3 * swing[i]
+                for j in range(3, kk):
+                    bound3 += abs(smooth[i, kind, j]) * (j * (j - 1) * (j - 2)) * h[i] ** (j - 3)
+                if has_harm:
+                    bound3 += wave_part[i, kind, 3] * abs(w[i]) ** 3
+                third[kind, i] = bound3
             for kind in range(2):
                 if not special[i]:
                     reach[kind, i] = _bound(0.0, h[i], h[i], lam.real, swing[i],
@@ -384,6 +398,7 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
             for a in range(0, count, _RUN):
                 b = min(count, a + _RUN)
                 lo_j, hi_j = max(a - 1, 0), min(b + 1, count)
+                step = 1.0 + 0.0j  # exp(-lambda delta) of the fast form's grid
                 if special[i]:
                     series = taylor[i] and not has_harm
                     for jj in range(lo_j, hi_j):
@@ -405,11 +420,11 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                             acc = acc * u + poly[i, j]
                         if has_harm:
                             acc = acc + (ac[i] * math.cos(w[i] * u) + as_[i] * math.sin(w[i] * u))
-                        y0, y1 = abs(eps - acc * removed), abs(eps)
-                        ay[0, jj - lo_j] = y0
-                        ay[1, jj - lo_j] = y1
-                        best0 = max(best0, y0)
-                        best1 = max(best1, y1)
+                        s0v = eps - acc * removed
+                        ay[0, jj - lo_j] = s0v
+                        ay[1, jj - lo_j] = eps
+                        best0 = max(best0, abs(s0v))
+                        best1 = max(best1, abs(eps))
                 else:
                     # y = Im(C exp(-lambda u)) / omega_d + S(u), S the smooth part of each
                     # measure; exp(-lambda u_j) and exp(jW u_j): one exponential every
@@ -445,11 +460,11 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         if has_harm:
                             p0 = p0 + (cos0 * wave.real + sin0 * wave.imag)
                             p1 = p1 + (cos1 * wave.real + sin1 * wave.imag)
-                        y0, y1 = abs(osc + p0), abs(osc + p1)
+                        y0, y1 = osc + p0, osc + p1
                         ay[0, jj - lo_j] = y0
                         ay[1, jj - lo_j] = y1
-                        best0 = max(best0, y0)
-                        best1 = max(best1, y1)
+                        best0 = max(best0, abs(y0))
+                        best1 = max(best1, abs(y1))
                 # candidates: local maxima within the segment, in the band of the best;
                 # the interpolation's sin and cos of the grid step's phase once a
                 # candidate needs them
@@ -460,13 +475,13 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                     n_cand, top = 0, -1
                     for jj in range(a, b):
                         t = jj - lo_j
-                        mid = ay[kind, t]
+                        mid = abs(ay[kind, t])
                         if mid < bound:
                             continue
                         left, right = jj > 0, jj < count - 1
-                        if left and mid < ay[kind, t - 1]:
+                        if left and mid < abs(ay[kind, t - 1]):
                             continue
-                        if right and mid < ay[kind, t + 1]:
+                        if right and mid < abs(ay[kind, t + 1]):
                             continue
                         cand[0, n_cand] = jj
                         if top < 0 or mid > cand[1, top]:
@@ -478,6 +493,9 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                     for e in range(-1, n_cand):
                         if e == top or (e < 0 and top < 0):
                             continue
+                        if e >= 0 and reach[kind, i] <= (best0 if kind == 0 else best1) * (
+                                1.0 + prune):
+                            break  # the segment's bound: none of the rest can raise it
                         ce = top if e < 0 else e
                         jj = int(cand[0, ce])
                         t = jj - lo_j
@@ -486,6 +504,17 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         blo = uj - delta if left else uj
                         bhi = uj + delta if right else uj
                         best = best0 if kind == 0 else best1
+                        # three signed grid values about the candidate (held in this run)
+                        first = t - 1 if left and right else (t if right else t - 2)
+                        limit = np.inf
+                        if not special[i] and first >= 0 and first + 2 < hi_j - lo_j:
+                            limit = _interpolation_bound(
+                                ay[kind, first], ay[kind, first + 1], ay[kind, first + 2],
+                                -1.0 if left else 0.0, 1.0 if right else 0.0,
+                                first - (t - 1), third[kind, i] * delta**3,
+                                1e-13 * reach[kind, i])
+                        if limit <= best * (1.0 + prune):
+                            continue
                         if not special[i]:
                             limit = _bound(blo, bhi, h[i], lam.real, swing[i],
                                            smooth, wave_part, i, kind, kk, has_harm, w[i],
@@ -497,14 +526,19 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                             limit = np.inf
                         if limit <= best * (1.0 + prune):
                             continue
-                        mid = ay[kind, t]
-                        lo_v = ay[kind, t - 1] if left else mid
-                        hi_v = ay[kind, t + 1] if right else mid
+                        mid = abs(ay[kind, t])
+                        lo_v = abs(ay[kind, t - 1]) if left else mid
+                        hi_v = abs(ay[kind, t + 1]) if right else mid
                         shift = 0.0
                         if left and right and hi_v + lo_v - 2 * mid < 0:
                             if not have_phase:
-                                sin_phase = math.sin(phase)
-                                cos_phase = math.cos(phase) - 1.0
+                                if special[i]:
+                                    sin_phase = math.sin(phase)
+                                    cos_phase = math.cos(phase) - 1.0
+                                else:  # the grid's step exp(-lambda delta) has that phase
+                                    size = abs(step)
+                                    sin_phase = step.imag / size
+                                    cos_phase = step.real / size - 1.0
                                 have_phase = True
                             shift = math.atan2(0.5 * (hi_v - lo_v) / sin_phase,
                                                0.5 * (hi_v + lo_v - 2 * mid) / cos_phase) / phase
@@ -576,6 +610,30 @@ def _bound(lo, hi, hi_end, decay_rate, swing, smooth, wave, i, kind, kk, has_har
     at_centre = abs(base + wave[i, kind, 0] * math.cos(w * uc)
                     + wave[i, kind, 1] * math.sin(w * uc))
     return envelope + min(at_centre + total + d * wave[i, kind, 2], smooth_max + wave_max)
+
+
+@_hot
+def _interpolation_bound(y_a, y_b, y_c, s_lo, s_hi, offset, third_delta3, slack):
+    """An upper bound of ``|y|`` on a bracket from three signed grid values.
+
+    ``y_a, y_b, y_c`` are ``y`` at the grid points ``s = -1, 0, 1`` (in steps ``delta``
+    from the middle one); the bracket is ``[s_lo, s_hi]`` in steps from the candidate,
+    which sits at ``s = -offset`` of that frame (``offset`` is -1, 0 or 1: the three
+    points are centred on the candidate, or start or end there). The quadratic ``p``
+    through the three points misses ``y`` by at most ``M3 delta^3 / (9 sqrt 3)``
+    anywhere between them (``|(s + 1) s (s - 1)| / 6 <= 1 / (9 sqrt 3)``), ``M3`` a
+    bound of ``|y'''|`` (``third_delta3 = M3 delta^3``); ``slack`` covers the
+    rounding of the grid values.
+    """
+    lo, hi = s_lo - offset, s_hi - offset
+    g = 0.5 * (y_c - y_a)
+    curv = 0.5 * (y_c + y_a) - y_b
+    top = max(abs(y_b + lo * (g + curv * lo)), abs(y_b + hi * (g + curv * hi)))
+    if curv != 0.0:
+        vertex = -g / (2.0 * curv)
+        if lo < vertex < hi:
+            top = max(top, abs(y_b + vertex * (g + curv * vertex)))
+    return top + third_delta3 * 0.0641500299099584 + slack
 
 
 @_helper

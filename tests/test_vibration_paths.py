@@ -254,3 +254,48 @@ def test_a_harmonic_bound_cut_short_decides_the_same():
             cut = kernel._bound(*args, enough)
             assert cut >= full
             assert (cut <= enough) == (full <= enough)
+
+
+def test_the_interpolation_bound_covers_the_bracket():
+    """``_interpolation_bound``: from three signed grid values of ``y`` and a bound
+    ``M3`` of ``|y'''|``, at least the largest ``|y|`` on the candidate's bracket (centred,
+    or at the start or end of a segment), and at most ``M3 delta^3 / (9 sqrt 3)`` above
+    the quadratic through the points. Checked on damped sinusoids plus cubics sampled
+    densely, from 2 to 16 grid points per period."""
+    from motion_laws import _exact_kernel as kernel
+
+    rng = np.random.default_rng(17)
+    for _ in range(300):
+        omega = 10 ** rng.uniform(-1, 3)
+        decay = rng.choice([0.0, rng.uniform(0, 0.6)]) * omega
+        amplitude, phase = rng.uniform(0.1, 2.0), rng.uniform(0, 2 * np.pi)
+        cubic = rng.normal(size=4) * omega ** np.arange(4) * rng.uniform(0, 1)
+        delta = 2 * np.pi / omega / rng.uniform(2, 16)
+        u0 = rng.uniform(0, 3) * delta
+
+        def y(u, amplitude=amplitude, omega=omega, decay=decay, phase=phase, cubic=cubic,
+              u0=u0):
+            s = u - u0
+            return (amplitude * np.exp(-decay * s) * np.cos(omega * s + phase)
+                    + np.polyval(cubic[::-1], s))
+
+        # |y'''| <= |lambda|^3 A e^{-decay s} (s >= 0) + 6 |c3|
+        m3 = np.hypot(decay, omega) ** 3 * amplitude + 6 * abs(cubic[3])
+        nodes = u0 + delta * np.arange(3)
+        values = y(nodes)
+        for s_lo, s_hi, offset in ((-1.0, 1.0, 0), (0.0, 1.0, 1), (-1.0, 0.0, -1)):
+            # the candidate at node 1 - offset; its bracket in steps from it
+            centre = nodes[1] - offset * delta
+            dense = np.linspace(centre + s_lo * delta, centre + s_hi * delta, 2001)
+            truth = np.abs(y(dense)).max()
+            got = kernel._interpolation_bound(*values, s_lo, s_hi, float(offset),
+                                              m3 * delta**3, 0.0)
+            scale = amplitude + np.abs(y(dense)).max()
+            assert got >= truth - 1e-13 * scale
+            fit = np.polyfit([-1, 0, 1], values, 2)
+            s = np.append((dense - nodes[1]) / delta, -fit[1] / (2 * fit[0]))  # and the vertex
+            inside = (s >= (dense[0] - nodes[1]) / delta - 1e-12) & (
+                s <= (dense[-1] - nodes[1]) / delta + 1e-12)
+            s = s[inside]
+            assert got <= np.abs(np.polyval(fit, s)).max() + m3 * delta**3 / (9 * np.sqrt(3)) * (
+                1 + 1e-12) + 1e-13 * scale
