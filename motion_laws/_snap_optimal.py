@@ -147,11 +147,17 @@ def phase_states(durations, snaps, zero, ops, *, full=True):  # arrays or floats
     j = a = v = x = j_scale = a_scale = zero
     scalar = ops is ScalarOps
     for h, u in zip(durations, snaps, strict=True):
-        if scalar and not h > 0:  # a phase of zero duration leaves the state as it is
-            yield j, a, v, x  # (up to the sign of a zero)
-            continue
-        flat = (u == 0) & (h > 0)
-        if flat is not False:  # arrays, or a flat phase of one move (else nothing to clamp)
+        if scalar:  # one move: Python conditionals in place of ``where``
+            if not h > 0:  # a phase of zero duration leaves the state as it is
+                yield j, a, v, x  # (up to the sign of a zero)
+                continue
+            if u == 0:  # a flat phase: a rounded residue of zero is zero
+                if abs(j) <= _ZERO * j_scale:
+                    j = 0.0
+                if j == 0 and abs(a) <= _ZERO * a_scale:
+                    a = 0.0
+        else:
+            flat = (u == 0) & (h > 0)
             j = ops.where(flat & (abs(j) <= _ZERO * j_scale), 0.0, j)
             a = ops.where(flat & (j == 0) & (abs(a) <= _ZERO * a_scale), 0.0, a)
         yield j, a, v, x
@@ -171,6 +177,8 @@ def _velocity_extrema(v0, a0, j0, u, h, ops):  # arrays or floats, as ops
     The phase starts in the state ``(j0, a0, v0)`` with snap ``u`` and lasts ``h``.
     """
     disc = j0 * j0 - 2.0 * u * a0
+    if ops is ScalarOps and disc < 0:  # no zero of the acceleration: nothing inside
+        return [0.0, 0.0]
     root = ops.sqrt(ops.maximum(disc, 0.0))
     values = []
     for t in (ops.ratio(-j0 + root, u, -1.0),
@@ -239,11 +247,11 @@ _Pulses = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
 
 def _pulse_bounds(dist, a_lim, j_lim, s, tau, ops):  # arrays or floats, as ops
-    """The class of the half move of tail ``tau`` and the pulses where ``a_max`` is reached.
+    """The pulses of the half move of tail ``tau`` where ``a_max`` is reached.
 
     Returns ``kappa``, ``sqrt(kappa)``, the pulses ``(p, q1, m, q2)`` and distance
-    ``d_a`` with ``a_max`` reached and no gap, the snap-only distance of unit pulse
-    ``unit`` and the class (1..4, see :func:`_pulses`).
+    ``d_a`` with ``a_max`` reached and no gap: a longer half move is of class 4 (see
+    :func:`_pulses`), a shorter one of the class :func:`_class_below_a` gives.
     """
     kap = _kappa(tau)
     sk = ops.sqrt(kap)
@@ -256,14 +264,27 @@ def _pulse_bounds(dist, a_lim, j_lim, s, tau, ops):  # arrays or floats, as ops
     q2_a = ops.where(
         trough_at_j, ops.maximum((a_lim - kap * j_lim * j_lim / s) / j_lim, 0.0), 0.0
     )
-    zero = 0.0 * dist
-    d_a, _ = _moments(p_a, q1_a, zero, m_a, q2_a, tau, s)
-    unit, _ = _moments(1.0, 0.0, 0.0, 1.0 / sk, 0.0, tau, 1.0)  # D = unit s rp^4
+    d_a, _ = _moments(p_a, q1_a, 0.0 * dist, m_a, q2_a, tau, s)
+    return kap, sk, (p_a, q1_a, m_a, q2_a), d_a
+
+
+def _unit_distance(tau, sk):
+    """Snap-only distance of a unit pulse: ``D = unit s (p/s)^4`` (class 1)."""
+    return _moments(1.0, 0.0, 0.0, 1.0 / sk, 0.0, tau, 1.0)[0]
+
+
+def _class_below_a(dist, j_lim, s, tau, kap, sk, unit, ops):  # arrays or floats, as ops
+    """Class 1..3 (see :func:`_pulses`) of a half move shorter than ``d_a``: snap only up
+    to the distance ``d_1`` where the pulse reaches ``j_max``, then the trough at
+    ``j_max`` up to ``d_2`` where the pulse does too. The scalar path stops at class 1
+    without computing ``d_2``."""
     pulse = sk * j_lim / s
     d_1 = s * unit * ((pulse * pulse) * (pulse * pulse))
+    if ops is ScalarOps and dist <= d_1:
+        return 1
+    zero = 0.0 * dist
     d_2, _ = _moments(j_lim, zero, zero, j_lim, (1 - kap) * j_lim / s, tau, s)
-    cls = ops.where(dist >= d_a, 4, ops.where(dist <= d_1, 1, ops.where(dist <= d_2, 2, 3)))
-    return kap, sk, (p_a, q1_a, m_a, q2_a), d_a, unit, cls
+    return ops.where(dist <= d_1, 1, ops.where(dist <= d_2, 2, 3))
 
 
 def _snap_only(dist, s, unit, sk, ops):
@@ -303,7 +324,9 @@ def _pulses(dist, a_lim, j_lim, s, tau) -> _Pulses:
     snap only (``m = p / sqrt(kappa)``), ``m = j_max`` with ``p`` free, ``p = m = j_max``
     with ``q1`` free, and ``a_max`` reached with the gap ``c`` free.
     """
-    kap, sk, pulses_a, d_a, unit, cls = _pulse_bounds(dist, a_lim, j_lim, s, tau, ArrayOps)
+    kap, sk, pulses_a, d_a = _pulse_bounds(dist, a_lim, j_lim, s, tau, ArrayOps)
+    unit = _unit_distance(tau, sk)
+    cls = np.where(dist >= d_a, 4, _class_below_a(dist, j_lim, s, tau, kap, sk, unit, ArrayOps))
     tau = np.broadcast_to(tau, dist.shape)
     kap = np.broadcast_to(kap, dist.shape)
     # 1: snap only
@@ -342,7 +365,12 @@ def _scalar_pulses(
     dist: float, a_lim: float, j_lim: float, s: float, tau: float
 ) -> tuple[float, float, float, float, float]:
     """:func:`_pulses` of one move given as floats, its roots by :func:`_root`."""
-    kap, sk, pulses_a, d_a, unit, cls = _pulse_bounds(dist, a_lim, j_lim, s, tau, ScalarOps)
+    kap, sk, pulses_a, d_a = _pulse_bounds(dist, a_lim, j_lim, s, tau, ScalarOps)
+    if dist >= d_a:  # class 4: a_max reached
+        p_a, q1_a, m_a, q2_a = pulses_a
+        return p_a, q1_a, _gap(dist, a_lim, s, tau, pulses_a, d_a, ScalarOps), m_a, q2_a
+    unit = _unit_distance(tau, sk)
+    cls = _class_below_a(dist, j_lim, s, tau, kap, sk, unit, ScalarOps)
     if cls == 1:
         p, m = _snap_only(dist, s, unit, sk, ScalarOps)
         return p, 0.0, 0.0, m, 0.0
@@ -351,13 +379,11 @@ def _scalar_pulses(
                        j_lim * math.sqrt(kap), j_lim)
         pp = 0.5 * (lo + hi)
         return pp, 0.0, 0.0, j_lim, _trough_q2(pp, kap, j_lim, s, ScalarOps)
-    if cls == 3:
-        lo, hi = _root(lambda qq: _class3_excess(qq, j_lim, s, dist, tau, kap),
-                       0.0, float(np.cbrt(dist / (2 * j_lim))))
-        qq = 0.5 * (lo + hi)
-        return j_lim, qq, 0.0, j_lim, qq + (1 - kap) * (j_lim / s)
-    p_a, q1_a, m_a, q2_a = pulses_a
-    return p_a, q1_a, _gap(dist, a_lim, s, tau, pulses_a, d_a, ScalarOps), m_a, q2_a
+    # class 3: p = m = j_max, q1 free
+    lo, hi = _root(lambda qq: _class3_excess(qq, j_lim, s, dist, tau, kap),
+                   0.0, float(np.cbrt(dist / (2 * j_lim))))
+    qq = 0.5 * (lo + hi)
+    return j_lim, qq, 0.0, j_lim, qq + (1 - kap) * (j_lim / s)
 
 
 def _root(fun, lo: float, hi: float, f_lo: float | None = None,
