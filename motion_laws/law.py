@@ -1174,6 +1174,12 @@ class Law:
                 return order - 2
         return MAX_ORDER - 1
 
+    def __reduce__(self) -> tuple[type[Law], tuple[object, ...]]:
+        """Pickled and copied as its fields, rebuilt by the checking constructor (the
+        limits as a plain dict: a read-only mapping view does not pickle)."""
+        return (Law, (self.name, self.breaks, self.coeffs, self.distance, dict(self.limits),
+                      self.harmonic, self.durations))
+
     def __repr__(self) -> str:
         limits = ", ".join(f"{k}={v:g}" for k, v in self.limits.items())
         return (

@@ -343,6 +343,31 @@ def test_law_is_immutable():
         law.limits["a_max"] = 1.0
 
 
+@pytest.mark.parametrize("name", list(LAWS))
+def test_law_pickles_and_copies(name):
+    """A law crosses processes (pickle) and copies to the same value, still immutable."""
+    import copy
+    import pickle
+
+    pool = {"a_max": 20.0, "j_max": 242.0, "s_max": 5000.0, "v_max": 100 / 60}
+    for law in (LAWS[name].build(0.2, **pool), LAWS[name].build(-3e-6, **pool),
+                ml.tuning.shape(LAWS[name].build(0.2, **pool), ml.shapers.zvd(12.1, 0.05))):
+        for back in (pickle.loads(pickle.dumps(law)), copy.deepcopy(law), copy.copy(law)):
+            assert type(back) is ml.Law
+            assert (back.name, back.distance, dict(back.limits)) == (
+                law.name, law.distance, dict(law.limits))
+            for field in ("breaks", "coeffs", "durations", "harmonic"):
+                ours, theirs = getattr(back, field), getattr(law, field)
+                assert (ours is None) == (theirs is None), field
+                if ours is not None:
+                    assert ours.tobytes() == theirs.tobytes(), field
+                    assert not ours.flags.writeable, field
+            t = np.linspace(-0.1, law.duration + 0.1, 101)
+            np.testing.assert_array_equal(back.evaluate_orders(t), law.evaluate_orders(t))
+            with pytest.raises(TypeError):
+                back.limits["a_max"] = 1.0
+
+
 # --------------------------------------------------------------------------- regressions
 @pytest.mark.parametrize(
     ("name", "distance", "pool"),
