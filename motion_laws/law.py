@@ -25,6 +25,7 @@ from __future__ import annotations
 import cmath
 import functools
 import math
+import struct
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -233,10 +234,11 @@ PieceRef = tuple[
 def _program_source(top: int, pieces: Sequence[PieceRef]) -> tuple[str, int, int, bool]:
     """Straight-line source of :func:`_integrate` for one structure of pieces.
 
-    Returns the source of ``program(H, V) -> [breaks..., kept durations...,
-    coefficients..., end]`` (the breakpoints of :func:`_breaks`, the coefficients in
+    Returns the source of ``program(H, V) -> (_pack(breaks..., kept durations...,
+    coefficients...), end)`` (the breakpoints of :func:`_breaks`, the coefficients in
     the layout of :attr:`Law.coeffs`, row by row, then the harmonic rows ``W, hc, hs``
-    if any piece has a harmonic term), the number of kept segments, the number of
+    if any piece has a harmonic term, packed as doubles by ``_pack`` in one
+    ``bytes``; the end position apart), the number of kept segments, the number of
     coefficient rows and whether there are harmonic rows. Every operation of
     :func:`_integrate` is written out in the same order on the same operands, except
     the exact ones (a product by 1.0, a quotient by 1.0, a sum with or a product of a
@@ -340,9 +342,9 @@ def _program_source(top: int, pieces: Sequence[PieceRef]) -> tuple[str, int, int
             for row in range(3)
             for terms in position_harmonics
         ]
-    last = f"({state[0]})" if top and state[0] is not None else "0.0"
-    values = [*breaks, *durations, *coefficients, *harmonic_rows, last]
-    lines.append(f"    return [{', '.join(values)}]")
+    lines.append(f"    end = {state[0] if top and state[0] is not None else '0.0'}")
+    values = [*breaks, *durations, *coefficients, *harmonic_rows]
+    lines.append(f"    return _pack({', '.join(values)}), end")
     return "\n".join(lines), len(positions), degree, has_harmonic
 
 
@@ -373,10 +375,13 @@ class IntegrationProgram:
 
     top: int
     pieces: tuple[PieceRef, ...]
-    _function: Callable[[Sequence[float], Sequence[float]], list[float]] = field(repr=False)
+    _function: Callable[[Sequence[float], Sequence[float]], tuple[bytes, float]] = field(
+        repr=False
+    )
     _segments: int = field(repr=False)
-    _rows: int = field(repr=False)
-    _harmonic: bool = field(repr=False)
+    #: The law's arrays in the packed buffer: the slices of the breaks, the durations
+    #: and the coefficients, the coefficients' shape and the harmonic rows' slice or None.
+    _layout: tuple[slice, slice, slice, tuple[int, int], slice | None] = field(repr=False)
 
     def build(
         self,
@@ -406,27 +411,21 @@ class IntegrationProgram:
         -------
         Law
         """
-        out = self._function(durations, values)
-        end = out[-1]
-        m = self._segments
-        if not m:
+        packed, end = self._function(durations, values)
+        if not self._segments:
             return Law._trusted(
                 name, np.zeros(1), np.zeros((1, 0)), 0.0, limits, None, np.zeros(0)
             )
         if not math.isclose(end, distance, rel_tol=1e-9, abs_tol=1e-300):
             raise AssertionError(f"{name}: integrated end {end!r} != distance {distance!r}")
-        buffer = np.fromiter(out, float, len(out))
-        buffer.setflags(write=False)  # and so every view of it
-        end_coeffs = 2 * m + 1 + self._rows * m
-        harmonic = None
-        if self._harmonic:
-            harmonic = buffer[end_coeffs : end_coeffs + 3 * m].reshape(3, m)
+        buffer = np.frombuffer(packed)  # read-only, and so every view of it
+        breaks, kept, coeffs, shape, harmonic = self._layout
         law = object.__new__(Law)
         law.__dict__.update(
-            name=name, breaks=buffer[: m + 1],
-            coeffs=buffer[2 * m + 1 : end_coeffs].reshape(self._rows, m),
-            distance=float(distance), limits=MappingProxyType(dict(limits)), harmonic=harmonic,
-            durations=buffer[m + 1 : 2 * m + 1],
+            name=name, breaks=buffer[breaks], coeffs=buffer[coeffs].reshape(shape),
+            distance=float(distance), limits=MappingProxyType(dict(limits)),
+            harmonic=None if harmonic is None else buffer[harmonic].reshape(3, shape[1]),
+            durations=buffer[kept],
         )
         return law
 
@@ -459,12 +458,18 @@ def integration_program(top: int, pieces: Sequence[PieceRef]) -> IntegrationProg
         (duration, tuple(poly), tuple(start), harmonic)
         for duration, poly, start, harmonic in pieces
     )
-    source, segments, rows, harmonic = _program_source(top, pieces)
-    namespace: dict[str, object] = {"_round_down": _round_down, "cmath": cmath}
+    source, m, rows, harmonic = _program_source(top, pieces)
+    end_coeffs = 2 * m + 1 + rows * m
+    size = end_coeffs + (3 * m if harmonic else 0) if m else 1
+    namespace: dict[str, object] = {
+        "_round_down": _round_down, "cmath": cmath, "_pack": struct.Struct(f"{size}d").pack
+    }
     exec(source, namespace)  # built from numbers and indices only
-    function = cast(Callable[[Sequence[float], Sequence[float]], list[float]],
+    function = cast(Callable[[Sequence[float], Sequence[float]], tuple[bytes, float]],
                     namespace["program"])
-    return IntegrationProgram(top, pieces, function, segments, rows, harmonic)
+    layout = (slice(0, m + 1), slice(m + 1, 2 * m + 1), slice(2 * m + 1, end_coeffs), (rows, m),
+              slice(end_coeffs, end_coeffs + 3 * m) if harmonic else None)
+    return IntegrationProgram(top, pieces, function, m, layout)
 
 
 def _harmonic_terms(

@@ -27,6 +27,7 @@ import math
 import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import pandas as pd
 
@@ -262,6 +263,11 @@ def bang_bang_acceleration(distance: float, *, a_max: float, v_max: float | None
     ``+A_m`` for ``v/A_m``, cruise at ``v = min(V_m, sqrt(A_m |D|))``, then
     ``-A_m`` (paper eqs. 7-9). ``T_f = |D|/v + v/A_m``.
     """
+    return _bang_bang_acceleration(distance, a_max, v_max)
+
+
+def _bang_bang_acceleration(distance: float, a_max: float, v_max: float | None) -> Law:
+    """:func:`bang_bang_acceleration` with positional arguments (what ``LawSpec.build`` calls)."""
     scalars = plain_scalars(distance, (a_max,), v_max)
     if scalars is not None:  # one valid move as plain numbers: no plan arrays
         _, a, v_lim = scalars
@@ -297,6 +303,11 @@ def jerk_limited(
     A step through boxes of widths ``D/v, v/a, a/J_m`` (paper §3.1; see docs/theory.md, §4);
     see :func:`motion_laws.planning.plan_jerk_limited` for the degenerate cases.
     """
+    return _jerk_limited(distance, a_max, j_max, v_max)
+
+
+def _jerk_limited(distance: float, a_max: float, j_max: float, v_max: float | None) -> Law:
+    """:func:`jerk_limited` with positional arguments (what ``LawSpec.build`` calls)."""
     scalars = plain_scalars(distance, (a_max, j_max), v_max)
     if scalars is not None:  # one valid move as plain numbers: no plan arrays
         _, a, j, v_lim = scalars
@@ -337,6 +348,13 @@ def snap_limited(
     phase, and otherwise a profile whose jerk does not return to zero where the
     acceleration changes sign.
     """
+    return _snap_limited(distance, a_max, j_max, s_max, v_max)
+
+
+def _snap_limited(
+    distance: float, a_max: float, j_max: float, s_max: float, v_max: float | None
+) -> Law:
+    """:func:`snap_limited` with positional arguments (what ``LawSpec.build`` calls)."""
     scalars = plain_scalars(distance, (a_max, j_max, s_max), v_max)
     if scalars is not None:  # one valid move as plain numbers: no plan arrays
         _, a, j, s, v_lim = scalars
@@ -596,17 +614,44 @@ class LawSpec:
     continuity_cruise: int
     title: str
 
+    _positional: Callable[..., Law] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        # ``_positional(distance, *required limits, v_max)``: a generator of this module
+        # without its keyword parsing, any other function through its keywords
+        positional = _POSITIONAL.get(self.function)
+        if positional is None:
+            function, names = self.function, self.limits
+
+            def positional(distance: float, *values: float | None) -> Law:
+                *required, v_max = values
+                return function(distance, v_max=v_max, **dict(zip(names, required, strict=True)))
+
+        object.__setattr__(self, "_positional", positional)
+
     def build(self, distance: float, **limits: float | None) -> Law:
         """Build the law from a pool of limits, passing only those it takes.
 
         ``limits`` may hold more limits than the law uses (a common pool for every
         law); a required limit that is missing raises ``ValueError``.
         """
-        kwargs = {k: limits.get(k) for k in self.limits}
-        if None in kwargs.values():
-            missing = [k for k, v in kwargs.items() if v is None]
+        get = limits.get
+        values = [get(k) for k in self.limits]
+        if None in values:
+            missing = [k for k, v in zip(self.limits, values, strict=True) if v is None]
             raise ValueError(f"law {self.name!r} needs the limits {', '.join(missing)}")
-        return self.function(distance, v_max=limits.get("v_max"), **kwargs)
+        return self._positional(distance, *values, get("v_max"))
+
+
+#: The generators of this module with positional arguments, ``(distance, *limits, v_max)``.
+_POSITIONAL: Mapping[Callable[..., Law], Callable[..., Law]] = MappingProxyType({
+    bang_bang_acceleration: _bang_bang_acceleration,
+    jerk_limited: _jerk_limited,
+    snap_limited: _snap_limited,
+    **{generator: functools.partial(_smooth_law, generator.__name__)
+       for generator in (sine_acceleration, sine_squared_acceleration, minimum_jerk,
+                         minimum_snap)},
+})
 
 
 LAWS: dict[str, LawSpec] = {
