@@ -108,14 +108,13 @@ def plain_scalars(
     if dist != 0.0 and not _LOW <= dist <= _HIGH:  # NaN fails too
         return None
     values = [dist]
-    for limit in (*limits, v_max):
-        if limit is None and len(values) == len(limits) + 1:
-            values.append(math.inf)  # no velocity limit
-            continue
+    for limit in limits if v_max is None else (*limits, v_max):
         value = float(limit) if type(limit) in REAL_TYPES else _plain(limit)  # type: ignore[arg-type]
         if value is None or not _LOW <= value <= _HIGH:
             return None
         values.append(value)
+    if v_max is None:
+        values.append(math.inf)  # no velocity limit
     return values
 
 
@@ -125,11 +124,14 @@ def plain_scalars(
 # operation is correctly rounded or the same numpy function on both paths (``np.cbrt``
 # is not libm's ``cbrt``), so a scalar call and the same move inside a batch agree to
 # the last bit. ``where`` evaluates both of its operands on either path: a formula
-# keeps both finite, or lets the scalar path pick with a Python conditional.
+# keeps both finite, or lets the scalar path pick with a Python conditional, or skips
+# an operand that ``where`` would not take anywhere (``ops.all``, ``ops.any``).
 class ArrayOps:
     """The operations of a closed form on numpy arrays."""
 
     where = staticmethod(np.where)
+    all = staticmethod(np.all)
+    any = staticmethod(np.any)
     minimum = staticmethod(np.minimum)
     maximum = staticmethod(np.maximum)
     sqrt = staticmethod(np.sqrt)
@@ -147,6 +149,8 @@ class ScalarOps:
     @staticmethod
     def where(condition: bool, x: float, y: float) -> float:
         return x if condition else y
+
+    all = any = staticmethod(bool)
 
     minimum = staticmethod(min)
     maximum = staticmethod(max)

@@ -134,33 +134,56 @@ def _cascade_law(
     n = len(widths)
     if distance == 0.0:
         return Law.from_segments(name, [], top=n, distance=0.0, limits=limits)
-    # lengths[i]: the segment that follows a subset whose lowest absent width is w_i
-    lengths = []
-    kept = 0  # bit i: plateau i kept
+    numbers = _cascade_numbers(n)(distance, widths)
+    if numbers is None:
+        raise ParameterError(
+            f"plan widths must be ordered so that w_k >= w_(k+1) + ... + w_n, got {widths!r}"
+        )
+    kept, lengths, heights = numbers
+    return _cascade_program(n, kept).build(name, lengths, heights, distance=distance,
+                                           limits=limits)
+
+
+@functools.cache
+def _cascade_numbers(
+    n: int,
+) -> Callable[[float, list[float]], tuple[int, list[float], list[float]] | None]:
+    """``numbers(D, widths) -> (kept, lengths, heights)`` of an ``n``-box cascade, or
+    ``None`` if the widths are not ordered, written out as straight-line Python.
+
+    ``lengths[i]`` is the segment that follows a subset whose lowest absent width is
+    ``w_i``: ``w_i - (w_(i+1) + ... + w_n)``, correctly rounded (``math.fsum``, or the
+    difference itself for two widths), or 0 for a tie up to the rounding of the
+    planners' closed forms (below ``_TIE w_i``: no plateau); ``lengths[n - 1] = w_n``.
+    Bit ``i`` of ``kept`` is set where ``lengths[i] > 0`` is kept. ``heights[k - 1] =
+    D / (w_1 ... w_k)``, the product accumulated from ``w_1``. Widths are unordered
+    where a length is below ``-1e-9 w_i``.
+    """
+    w = [f"w{i}" for i in range(n)]
+    lines = ["def numbers(D, widths):", f"    {', '.join(w)}, = widths"]
     for i in range(n - 1):
-        w = widths[i]
-        # correctly rounded: a difference of two widths is fsum's own result
-        length = w - widths[-1] if i == n - 2 else math.fsum([w, *[-x for x in widths[i + 1 :]]])
-        if length < -1e-9 * w:
-            raise ParameterError(
-                f"plan widths must be ordered so that w_k >= w_(k+1) + ... + w_n, got {widths!r}"
-            )
-        # a tie up to the rounding of the planner's closed forms: no plateau at all
-        if length > _TIE * w:
-            kept |= 1 << i
+        rest = w[i + 1 :]
+        if len(rest) == 1:
+            lines.append(f"    l{i} = {w[i]} - {rest[0]}")
         else:
-            length = 0.0
-        lengths.append(length)
-    lengths.append(widths[-1])
-    if widths[-1] > 0.0:
-        kept |= 1 << (n - 1)
-    heights = []  # D / (w_1 ... w_k), k = 1..n
-    product = 1.0
-    for w in widths:
-        product *= w
-        heights.append(distance / product)
-    program = _cascade_program(n, kept)
-    return program.build(name, lengths, heights, distance=distance, limits=limits)
+            lines.append(f"    l{i} = _fsum([{w[i]}, -{', -'.join(rest)}])")
+    if n > 1:
+        unordered = " or ".join(f"l{i} < {-1e-9!r} * {w[i]}" for i in range(n - 1))
+        lines += [f"    if {unordered}:", "        return None"]
+    lines.append(f"    kept = {1 << (n - 1)} if {w[-1]} > 0.0 else 0")
+    for i in range(n - 1):
+        lines += [f"    if l{i} > {_TIE!r} * {w[i]}:", f"        kept |= {1 << i}",
+                  "    else:", f"        l{i} = 0.0"]
+    products = [w[0]]
+    for i in range(1, n):
+        lines.append(f"    p{i} = {products[-1]} * {w[i]}")
+        products.append(f"p{i}")
+    lengths = [*(f"l{i}" for i in range(n - 1)), w[-1]]
+    heights = [f"D / {p}" for p in products]
+    lines.append(f"    return kept, [{', '.join(lengths)}], [{', '.join(heights)}]")
+    namespace: dict[str, object] = {"_fsum": math.fsum}
+    exec("\n".join(lines), namespace)  # built from numbers and indices only
+    return namespace["numbers"]  # type: ignore[return-value]
 
 
 @functools.lru_cache(maxsize=256)  # one program per structure met, the recent ones kept

@@ -55,11 +55,17 @@ def _jerk_widths(dist, a, j, v_lim, ops):  # arrays with ArrayOps, floats with S
     t_j = a / j
     v_a = ops.minimum(v_lim, 2.0 * dist / (t_j + ops.sqrt(t_j * t_j + 4.0 * dist / a)))
     reaches_a = v_a >= a * t_j
-    w_tri = ops.minimum(ops.cbrt(dist / (2.0 * j)), ops.sqrt(v_lim / j))
-    v = ops.where(reaches_a, v_a, j * w_tri * w_tri)
+    v, w2, w3 = v_a, v_a / a, t_j
+    if not ops.all(reaches_a):  # the triangular acceleration, where the limit is not reached
+        w_tri = ops.minimum(ops.cbrt(dist / (2.0 * j)), ops.sqrt(v_lim / j))
+        v_tri = j * w_tri * w_tri
+        if ops.any(reaches_a):
+            v = ops.where(reaches_a, v_a, v_tri)
+            w2 = ops.where(reaches_a, w2, w_tri)
+            w3 = ops.where(reaches_a, t_j, w_tri)
+        else:
+            v, w2, w3 = v_tri, w_tri, w_tri
     w1 = dist / ops.maximum(v, TINY)
-    w2 = ops.where(reaches_a, v / a, w_tri)
-    w3 = ops.where(reaches_a, t_j, w_tri)
     return [w1, w2, w3]
 
 
