@@ -492,10 +492,11 @@ def _smooth_law(name: str, distance: float, a_max: float, v_max: float | None) -
         a_max = check_limit("a_max", a_max, scalar=True)
         v_lim = check_optional_limit("v_max", v_max, scalar=True)
         dist = abs(distance)
+        limits = _limits(a_max=a_max, v_max=v_max)
     else:
         dist, a_max, v_lim = scalars
         distance = float(distance)
-    limits = _limits(a_max=a_max, v_max=v_max)
+        limits = {"a_max": a_max, "v_max": v_lim}
     if distance == 0.0:
         return Law.from_segments(name, [], top=2, distance=0.0, limits=limits)
     shape = _SHAPES[name]
@@ -509,24 +510,47 @@ def _smooth_law(name: str, distance: float, a_max: float, v_max: float | None) -
         cruise = (dist - shape_distance) / v_lim
         dist = shape_distance
     scale = sign * dist / period**2
-    inv = 1.0 / period
-    durations: list[float] = []
-    values: list[float] = []
-    for half, then_cruise in zip(shape.halves, (cruise > 0.0, False), strict=True):
-        for length, poly, harmonic in half:
-            durations.append(length * period)
-            # poly(lo + u/T): the local coefficient of u^k is scale c_k / T^k
-            factor = scale
-            for c in poly:
-                values.append(factor * c)
-                factor *= inv
-            if harmonic is not None:
-                values += (harmonic[0] / period, scale * harmonic[1], scale * harmonic[2])
-        if then_cruise:
-            durations.append(cruise)
-    kept = sum(1 << k for k, h in enumerate(durations) if h > 0.0)
+    kept, durations, values = _smooth_numbers(name, cruise > 0.0)(period, scale, 1.0 / period,
+                                                                   cruise)
     program = _smooth_program(name, cruise > 0.0, kept)
     return program.build(name, durations, values, distance=distance, limits=limits)
+
+
+@functools.cache
+def _smooth_numbers(
+    name: str, cruise: bool
+) -> Callable[[float, float, float, float], tuple[int, list[float], list[float]]]:
+    """``numbers(T, scale, 1/T, cruise) -> (kept, durations, values)`` of a smooth law
+    (with a cruise between its halves if ``cruise``), written out as straight-line Python.
+
+    Per piece of the shape's halves, its duration ``length T`` and its values: the
+    local coefficient of ``u^k``, ``scale c_k / T^k`` (the factor ``scale`` multiplied
+    by ``1/T`` once per power), then the harmonic term ``(W/T, scale hc, scale hs)``; the
+    cruise's duration after the first half. Bit ``k`` of ``kept`` is set where duration
+    ``k`` is positive.
+    """
+    lines = ["def numbers(T, scale, inv, cruise):"]
+    durations: list[str] = []
+    values: list[str] = []
+    for half, then_cruise in zip(_SHAPES[name].halves, (cruise, False), strict=True):
+        for length, poly, harmonic in half:
+            durations.append(f"d{len(durations)}")
+            lines += [f"    {durations[-1]} = {length!r} * T", "    f = scale"]
+            for k, c in enumerate(poly):
+                if k:
+                    lines.append("    f *= inv")
+                values.append(f"v{len(values)}")
+                lines.append(f"    {values[-1]} = f * {c!r}")
+            if harmonic is not None:
+                values += [f"{harmonic[0]!r} / T", f"scale * {harmonic[1]!r}",
+                           f"scale * {harmonic[2]!r}"]
+        if then_cruise:
+            durations.append("cruise")
+    kept = " | ".join(f"(({d} > 0.0) << {k})" for k, d in enumerate(durations))
+    lines.append(f"    return {kept}, [{', '.join(durations)}], [{', '.join(values)}]")
+    namespace: dict[str, object] = {}
+    exec("\n".join(lines), namespace)  # built from the shape's numbers only
+    return namespace["numbers"]  # type: ignore[return-value]
 
 
 @functools.lru_cache(maxsize=256)  # one program per structure met, the recent ones kept
