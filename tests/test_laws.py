@@ -674,6 +674,42 @@ def test_unknown_law_lists_the_valid_names():
 def test_build_names_the_missing_limit():
     with pytest.raises(ValueError, match=r"law 'snap_limited' needs the limits j_max, s_max"):
         LAWS["snap_limited"].build(0.2, a_max=20.0)
+    with pytest.raises(ValueError, match=r"law 'jerk_limited' needs the limits a_max$"):
+        LAWS["jerk_limited"].build(0.2, a_max=None, j_max=242.0, v_max=1.0)
+
+
+def test_build_passes_the_limits_a_generator_takes_by_keyword():
+    """A row whose function is not one of the registry's gets its limits by keyword."""
+    calls = []
+
+    def generator(distance, *, a_max, j_max, v_max=None):
+        calls.append((distance, a_max, j_max, v_max))
+        return ml.jerk_limited(distance, a_max=a_max, j_max=j_max, v_max=v_max)
+
+    spec = ml.LawSpec("again", generator, ("j_max", "a_max"), "bang-bang", 2, 2, "again")
+    law = spec.build(0.2, a_max=20.0, j_max=242.0, s_max=5000.0, v_max=1.5)
+    assert calls == [(0.2, 20.0, 242.0, 1.5)]
+    expected = LAWS["jerk_limited"].build(0.2, a_max=20.0, j_max=242.0, v_max=1.5)
+    assert law.coeffs.tobytes() == expected.coeffs.tobytes()
+    spec.build(-0.1, j_max=242.0, a_max=20.0)
+    assert calls[-1] == (-0.1, 20.0, 242.0, None)
+    with pytest.raises(ValueError, match=r"law 'again' needs the limits j_max"):
+        spec.build(0.2, a_max=20.0)
+    assert len(calls) == 2
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_build_equals_the_generator_called_by_keyword(name):
+    """``LawSpec.build`` calls the registry's generators positionally: the same law."""
+    spec = LAWS[name]
+    pool = {"a_max": 20.0, "j_max": 242.0, "s_max": 5000.0}
+    for distance, v_max in ((0.2, None), (-0.03, 0.4), (np.float64(2.0), 1), (0, None)):
+        law = spec.build(distance, **pool, v_max=v_max)
+        expected = spec.function(distance, **{k: pool[k] for k in spec.limits}, v_max=v_max)
+        assert law.name == expected.name == name
+        assert dict(law.limits) == dict(expected.limits)
+        assert law.breaks.tobytes() == expected.breaks.tobytes()
+        assert law.coeffs.tobytes() == expected.coeffs.tobytes()
 
 
 @pytest.mark.parametrize("order", [5, -1, 1.5, True, "1"])
