@@ -12,12 +12,13 @@ fixture times the call itself when pytest-benchmark is enabled
 * Building one law, in Ruckig ``calculate()`` calls of a random move timed in the same
   run (the median over eight moves, short and long, with and without cruise; the worst
   is reported). ``snap_limited`` within 50 us of work: one call takes ~0.31 us on the
-  reference machine, so 50 us is ~160 calls. The bang-bang families
-  (``bang_bang_acceleration``, ``jerk_limited``) are held to 40 calls and the smooth
-  laws to 60: a law is a handful of Python objects and numpy views over one array,
-  built by a straight-line integration compiled once per structure, and that floor
-  (16-30 calls measured) is above the 10 calls first aimed at, which would take a
-  compiled extension (see the changelog).
+  reference machine, so 50 us is ~160 calls. The other laws are held to about 1.3
+  times the median measured (14 calls for ``bang_bang_acceleration``, 21-22 for
+  ``jerk_limited``, 15-21 for the smooth laws). The 10 calls first aimed at for the
+  bang-bang families is below what pure Python reaches with the law's numbers kept to
+  the last bit: the straight-line integration of one structure alone is 2-5 calls,
+  the law's numpy views and object 3-4, and a construction fused by hand from the
+  keywords to the law still takes 12-14 calls (see the changelog).
 * Sampling position..jerk of one law at 10^6 sorted instants (``evaluate_orders``)
   against a loop of Ruckig's ``at_time()`` over 20000 instants, per sample: >= 10x
   for every law. A degree-7 polynomial (minimum snap) needs 22 multiply-adds per
@@ -44,13 +45,13 @@ N_SAMPLES = 10**6
 N_RUCKIG_SAMPLES = 20000
 #: Median cost of building one law, in Ruckig calculate() calls, by family.
 BUILD_BUDGET_IN_RUCKIG_CALLS = {
-    "bang_bang_acceleration": 40,
-    "jerk_limited": 40,
+    "bang_bang_acceleration": 18,
+    "jerk_limited": 28,
     "snap_limited": 160,  # 50 us / 0.31 us
-    "sine_acceleration": 60,
-    "sine_squared_acceleration": 60,
-    "minimum_jerk": 60,
-    "minimum_snap": 60,
+    "sine_acceleration": 27,
+    "sine_squared_acceleration": 27,
+    "minimum_jerk": 21,
+    "minimum_snap": 21,
 }
 SAMPLE_RATIO = 10.0
 
