@@ -76,6 +76,37 @@ def test_batch_equals_scalar_calls_bitwise(name, with_v, rng, sweep_size):
         np.testing.assert_allclose(one.duration, plan.duration[i], rtol=2 * rtol, atol=0)
 
 
+@pytest.mark.parametrize("reach", ["all", "none", "mixed", "one"])
+def test_jerk_batch_reaching_the_acceleration_everywhere_or_nowhere_equals_scalar_calls(
+    reach, rng
+):
+    """Batches whose moves all reach ``a_max`` (no triangle computed), none (no select,
+    zero distances among them) or some: each move equals its scalar call to the bit."""
+    n = 200
+    a = 10.0 ** rng.uniform(0, 3, n)
+    j = 10.0 ** rng.uniform(0, 4, n)
+    v = 10.0 ** rng.uniform(-3, 3, n)
+    reached = 2.0 * a**3 / j**2  # the shortest move reaching a_max without a velocity limit
+    factor = {"all": 10.0 ** rng.uniform(0.01, 3, n), "none": 10.0 ** rng.uniform(-4, -0.01, n),
+              "mixed": 10.0 ** rng.uniform(-2, 2, n), "one": np.ones(n)}[reach]
+    distance = reached * factor * rng.choice([-1.0, 1.0], n)
+    if reach != "all":
+        distance[::17] = 0.0  # a zero move does not reach a_max
+    if reach == "all":
+        v = np.maximum(v, 2.0 * a * a / j)  # a velocity limit above the acceleration phase's
+    for v_max in (None, v):
+        plan = plan_jerk_limited(distance, a_max=a, j_max=j, v_max=v_max)
+        reaches = plan.widths[:, 1] != plan.widths[:, 2]
+        if reach == "all":
+            assert reaches.all()
+        if reach == "none":
+            assert not reaches.any()
+        for i in range(n):
+            one = plan_jerk_limited(float(distance[i]), a_max=float(a[i]), j_max=float(j[i]),
+                                    v_max=None if v_max is None else float(v[i]))
+            assert one.widths.tobytes() == plan.widths[i].tobytes()
+
+
 @pytest.mark.parametrize("name", list(PLANNERS))
 def test_scalar_types_agree(name):
     planner, limits = PLANNERS[name]
