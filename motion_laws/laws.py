@@ -661,20 +661,13 @@ class LawSpec:
     continuity_cruise: int
     title: str
 
-    _positional: Callable[..., Law] = field(init=False, repr=False, compare=False)
+    _from_pool: Callable[[float, Mapping[str, float | None]], Law] = field(
+        init=False, repr=False, compare=False
+    )
 
     def __post_init__(self) -> None:
-        # ``_positional(distance, *required limits, v_max)``: a generator of this module
-        # without its keyword parsing, any other function through its keywords
-        positional = _POSITIONAL.get(self.function)
-        if positional is None:
-            function, names = self.function, self.limits
-
-            def positional(distance: float, *values: float | None) -> Law:
-                *required, v_max = values
-                return function(distance, v_max=v_max, **dict(zip(names, required, strict=True)))
-
-        object.__setattr__(self, "_positional", positional)
+        object.__setattr__(self, "_from_pool", _pool_call(self.name, tuple(self.limits),
+                                                          self.function))
 
     def build(self, distance: float, **limits: float | None) -> Law:
         """Build the law from a pool of limits, passing only those it takes.
@@ -682,12 +675,37 @@ class LawSpec:
         ``limits`` may hold more limits than the law uses (a common pool for every
         law); a required limit that is missing raises ``ValueError``.
         """
-        get = limits.get
-        values = [get(k) for k in self.limits]
-        if None in values:
-            missing = [k for k, v in zip(self.limits, values, strict=True) if v is None]
-            raise ValueError(f"law {self.name!r} needs the limits {', '.join(missing)}")
-        return self._positional(distance, *values, get("v_max"))
+        return self._from_pool(distance, limits)
+
+
+def _pool_call(
+    name: str, required: tuple[str, ...], function: Callable[..., Law]
+) -> Callable[[float, Mapping[str, float | None]], Law]:
+    """``call(distance, pool)``: ``function`` on the limits it takes from the pool, each
+    of ``required`` given (not ``None``) and ``v_max`` if there, written out as
+    straight-line Python for one row. A generator of this module is called with
+    positional arguments (``_POSITIONAL``), any other by keyword."""
+    positional = _POSITIONAL.get(function)
+    if positional is None:
+
+        def positional(distance: float, *values: float | None) -> Law:
+            *given, v_max = values
+            return function(distance, v_max=v_max, **dict(zip(required, given, strict=True)))
+
+    def missing(pool: Mapping[str, float | None]) -> None:
+        absent = [k for k in required if pool.get(k) is None]
+        raise ValueError(f"law {name!r} needs the limits {', '.join(absent)}")
+
+    names = [f"x{i}" for i in range(len(required))]
+    lines = ["def call(distance, pool):", "    get = pool.get"]
+    lines += [f"    {x} = get(k{i})" for i, x in enumerate(names)]
+    if names:
+        lines += [f"    if {' or '.join(f'{x} is None' for x in names)}:", "        missing(pool)"]
+    lines.append(f"    return positional(distance, {''.join(f'{x}, ' for x in names)}get('v_max'))")
+    namespace: dict[str, object] = {f"k{i}": k for i, k in enumerate(required)}
+    namespace.update(positional=positional, missing=missing)
+    exec("\n".join(lines), namespace)  # built from indices only
+    return namespace["call"]  # type: ignore[return-value]
 
 
 #: The generators of this module with positional arguments, ``(distance, *limits, v_max)``.
