@@ -160,6 +160,7 @@ def _cascade_numbers(
     where a length is below ``-1e-9 w_i``.
     """
     w = [f"w{i}" for i in range(n)]
+    last = w[-1]  # the narrowest box, whose width is the last length
     lines = ["def numbers(D, widths):", f"    {', '.join(w)}, = widths"]
     for i in range(n - 1):
         rest = w[i + 1 :]
@@ -170,7 +171,7 @@ def _cascade_numbers(
     if n > 1:
         unordered = " or ".join(f"l{i} < {-1e-9!r} * {w[i]}" for i in range(n - 1))
         lines += [f"    if {unordered}:", "        return None"]
-    lines.append(f"    kept = {1 << (n - 1)} if {w[-1]} > 0.0 else 0")
+    lines.append(f"    kept = {1 << (n - 1)} if {last} > 0.0 else 0")
     for i in range(n - 1):
         lines += [f"    if l{i} > {_TIE!r} * {w[i]}:", f"        kept |= {1 << i}",
                   "    else:", f"        l{i} = 0.0"]
@@ -178,7 +179,7 @@ def _cascade_numbers(
     for i in range(1, n):
         lines.append(f"    p{i} = {products[-1]} * {w[i]}")
         products.append(f"p{i}")
-    lengths = [*(f"l{i}" for i in range(n - 1)), w[-1]]
+    lengths = [*(f"l{i}" for i in range(n - 1)), last]
     heights = [f"D / {p}" for p in products]
     lines.append(f"    return kept, [{', '.join(lengths)}], [{', '.join(heights)}]")
     namespace: dict[str, object] = {"_fsum": math.fsum}
