@@ -13,12 +13,13 @@ fixture times the call itself when pytest-benchmark is enabled
   run (the median over eight moves, short and long, with and without cruise; the worst
   is reported). ``snap_limited`` within 50 us of work: one call takes ~0.31 us on the
   reference machine, so 50 us is ~160 calls. The other laws are held to about 1.3
-  times the median measured (13-14 calls for ``bang_bang_acceleration``, 19-22 for
-  ``jerk_limited``, 14-21 for the smooth laws). The 10 calls first aimed at for the
-  bang-bang families is below what pure Python reaches with the law's numbers kept to
-  the last bit: the straight-line integration of one structure alone is 3-5 calls,
-  the law's numpy views and object 3-4, and a jerk-limited construction fused by hand
-  from the keywords to the law still takes 12-15 calls (see the changelog).
+  times the median measured (13-14 calls for ``bang_bang_acceleration``, 19-20 for
+  ``jerk_limited``, 13-15 for the polynomial laws and 17-20 for the harmonic ones).
+  The 10 calls first aimed at for the bang-bang families is below what pure Python
+  reaches with the law's numbers kept to the last bit: the straight-line integration
+  of one structure alone is 3-5 calls, the law's numpy views and object 3-4, and a
+  jerk-limited construction fused by hand from the keywords to the law still takes
+  12-15 calls (see the changelog).
 * Sampling position..jerk of one law at 10^6 sorted instants (``evaluate_orders``)
   against a loop of Ruckig's ``at_time()`` over 20000 instants, per sample: >= 10x
   for every law. A degree-7 polynomial (minimum snap) needs 22 multiply-adds per
@@ -46,12 +47,12 @@ N_RUCKIG_SAMPLES = 20000
 #: Median cost of building one law, in Ruckig calculate() calls, by family.
 BUILD_BUDGET_IN_RUCKIG_CALLS = {
     "bang_bang_acceleration": 18,
-    "jerk_limited": 28,
+    "jerk_limited": 26,
     "snap_limited": 160,  # 50 us / 0.31 us
-    "sine_acceleration": 27,
-    "sine_squared_acceleration": 27,
-    "minimum_jerk": 21,
-    "minimum_snap": 21,
+    "sine_acceleration": 25,
+    "sine_squared_acceleration": 25,
+    "minimum_jerk": 20,
+    "minimum_snap": 20,
 }
 SAMPLE_RATIO = 10.0
 
