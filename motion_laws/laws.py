@@ -27,6 +27,7 @@ import math
 import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import pandas as pd
 
@@ -133,33 +134,57 @@ def _cascade_law(
     n = len(widths)
     if distance == 0.0:
         return Law.from_segments(name, [], top=n, distance=0.0, limits=limits)
-    # lengths[i]: the segment that follows a subset whose lowest absent width is w_i
-    lengths = []
-    kept = 0  # bit i: plateau i kept
+    numbers = _cascade_numbers(n)(distance, widths)
+    if numbers is None:
+        raise ParameterError(
+            f"plan widths must be ordered so that w_k >= w_(k+1) + ... + w_n, got {widths!r}"
+        )
+    kept, lengths, heights = numbers
+    return _cascade_program(n, kept).build(name, lengths, heights, distance=distance,
+                                           limits=limits)
+
+
+@functools.cache
+def _cascade_numbers(
+    n: int,
+) -> Callable[[float, list[float]], tuple[int, list[float], list[float]] | None]:
+    """``numbers(D, widths) -> (kept, lengths, heights)`` of an ``n``-box cascade, or
+    ``None`` if the widths are not ordered, written out as straight-line Python.
+
+    ``lengths[i]`` is the segment that follows a subset whose lowest absent width is
+    ``w_i``: ``w_i - (w_(i+1) + ... + w_n)``, correctly rounded (``math.fsum``, or the
+    difference itself for two widths), or 0 for a tie up to the rounding of the
+    planners' closed forms (below ``_TIE w_i``: no plateau); ``lengths[n - 1] = w_n``.
+    Bit ``i`` of ``kept`` is set where ``lengths[i] > 0`` is kept. ``heights[k - 1] =
+    D / (w_1 ... w_k)``, the product accumulated from ``w_1``. Widths are unordered
+    where a length is below ``-1e-9 w_i``.
+    """
+    w = [f"w{i}" for i in range(n)]
+    last = w[-1]  # the narrowest box, whose width is the last length
+    lines = ["def numbers(D, widths):", f"    {', '.join(w)}, = widths"]
     for i in range(n - 1):
-        w = widths[i]
-        # correctly rounded: a difference of two widths is fsum's own result
-        length = w - widths[-1] if i == n - 2 else math.fsum([w, *[-x for x in widths[i + 1 :]]])
-        if length < -1e-9 * w:
-            raise ParameterError(
-                f"plan widths must be ordered so that w_k >= w_(k+1) + ... + w_n, got {widths!r}"
-            )
-        # a tie up to the rounding of the planner's closed forms: no plateau at all
-        if length > _TIE * w:
-            kept |= 1 << i
+        rest = w[i + 1 :]
+        if len(rest) == 1:
+            lines.append(f"    l{i} = {w[i]} - {rest[0]}")
         else:
-            length = 0.0
-        lengths.append(length)
-    lengths.append(widths[-1])
-    if widths[-1] > 0.0:
-        kept |= 1 << (n - 1)
-    heights = []  # D / (w_1 ... w_k), k = 1..n
-    product = 1.0
-    for w in widths:
-        product *= w
-        heights.append(distance / product)
-    program = _cascade_program(n, kept)
-    return program.build(name, lengths, heights, distance=distance, limits=limits)
+            lines.append(f"    l{i} = _fsum([{w[i]}, -{', -'.join(rest)}])")
+    if n > 1:
+        unordered = " or ".join(f"l{i} < {-1e-9!r} * {w[i]}" for i in range(n - 1))
+        lines += [f"    if {unordered}:", "        return None"]
+    lines.append(f"    kept = {1 << (n - 1)} if {last} > 0.0 else 0")
+    for i in range(n - 1):
+        lines += [f"    if l{i} > {_TIE!r} * {w[i]}:", f"        kept |= {1 << i}",
+                  "    else:", f"        l{i} = 0.0"]
+    products = [w[0]]
+    for i in range(1, n):
+        lines.append(f"    p{i} = {products[-1]} * {w[i]}")
+        products.append(f"p{i}")
+    lengths = [*(f"l{i}" for i in range(n - 1)), last]
+    heights = [f"D / {p}" for p in products]
+    lines.append(f"    return kept, [{', '.join(lengths)}], [{', '.join(heights)}]")
+    namespace: dict[str, object] = {"_fsum": math.fsum}
+    exec("\n".join(lines), namespace)  # built from numbers and indices only
+    return namespace["numbers"]  # type: ignore[return-value]
 
 
 @functools.lru_cache(maxsize=256)  # one program per structure met, the recent ones kept
@@ -262,6 +287,11 @@ def bang_bang_acceleration(distance: float, *, a_max: float, v_max: float | None
     ``+A_m`` for ``v/A_m``, cruise at ``v = min(V_m, sqrt(A_m |D|))``, then
     ``-A_m`` (paper eqs. 7-9). ``T_f = |D|/v + v/A_m``.
     """
+    return _bang_bang_acceleration(distance, a_max, v_max)
+
+
+def _bang_bang_acceleration(distance: float, a_max: float, v_max: float | None) -> Law:
+    """:func:`bang_bang_acceleration` with positional arguments (what ``LawSpec.build`` calls)."""
     scalars = plain_scalars(distance, (a_max,), v_max)
     if scalars is not None:  # one valid move as plain numbers: no plan arrays
         _, a, v_lim = scalars
@@ -297,6 +327,11 @@ def jerk_limited(
     A step through boxes of widths ``D/v, v/a, a/J_m`` (paper §3.1; see docs/theory.md, §4);
     see :func:`motion_laws.planning.plan_jerk_limited` for the degenerate cases.
     """
+    return _jerk_limited(distance, a_max, j_max, v_max)
+
+
+def _jerk_limited(distance: float, a_max: float, j_max: float, v_max: float | None) -> Law:
+    """:func:`jerk_limited` with positional arguments (what ``LawSpec.build`` calls)."""
     scalars = plain_scalars(distance, (a_max, j_max), v_max)
     if scalars is not None:  # one valid move as plain numbers: no plan arrays
         _, a, j, v_lim = scalars
@@ -337,6 +372,13 @@ def snap_limited(
     phase, and otherwise a profile whose jerk does not return to zero where the
     acceleration changes sign.
     """
+    return _snap_limited(distance, a_max, j_max, s_max, v_max)
+
+
+def _snap_limited(
+    distance: float, a_max: float, j_max: float, s_max: float, v_max: float | None
+) -> Law:
+    """:func:`snap_limited` with positional arguments (what ``LawSpec.build`` calls)."""
     scalars = plain_scalars(distance, (a_max, j_max, s_max), v_max)
     if scalars is not None:  # one valid move as plain numbers: no plan arrays
         _, a, j, s, v_lim = scalars
@@ -451,10 +493,11 @@ def _smooth_law(name: str, distance: float, a_max: float, v_max: float | None) -
         a_max = check_limit("a_max", a_max, scalar=True)
         v_lim = check_optional_limit("v_max", v_max, scalar=True)
         dist = abs(distance)
+        limits = _limits(a_max=a_max, v_max=v_max)
     else:
         dist, a_max, v_lim = scalars
         distance = float(distance)
-    limits = _limits(a_max=a_max, v_max=v_max)
+        limits = {"a_max": a_max, "v_max": v_lim}
     if distance == 0.0:
         return Law.from_segments(name, [], top=2, distance=0.0, limits=limits)
     shape = _SHAPES[name]
@@ -468,24 +511,47 @@ def _smooth_law(name: str, distance: float, a_max: float, v_max: float | None) -
         cruise = (dist - shape_distance) / v_lim
         dist = shape_distance
     scale = sign * dist / period**2
-    inv = 1.0 / period
-    durations: list[float] = []
-    values: list[float] = []
-    for half, then_cruise in zip(shape.halves, (cruise > 0.0, False), strict=True):
-        for length, poly, harmonic in half:
-            durations.append(length * period)
-            # poly(lo + u/T): the local coefficient of u^k is scale c_k / T^k
-            factor = scale
-            for c in poly:
-                values.append(factor * c)
-                factor *= inv
-            if harmonic is not None:
-                values += (harmonic[0] / period, scale * harmonic[1], scale * harmonic[2])
-        if then_cruise:
-            durations.append(cruise)
-    kept = sum(1 << k for k, h in enumerate(durations) if h > 0.0)
+    kept, durations, values = _smooth_numbers(name, cruise > 0.0)(period, scale, 1.0 / period,
+                                                                   cruise)
     program = _smooth_program(name, cruise > 0.0, kept)
     return program.build(name, durations, values, distance=distance, limits=limits)
+
+
+@functools.cache
+def _smooth_numbers(
+    name: str, cruise: bool
+) -> Callable[[float, float, float, float], tuple[int, list[float], list[float]]]:
+    """``numbers(T, scale, 1/T, cruise) -> (kept, durations, values)`` of a smooth law
+    (with a cruise between its halves if ``cruise``), written out as straight-line Python.
+
+    Per piece of the shape's halves, its duration ``length T`` and its values: the
+    local coefficient of ``u^k``, ``scale c_k / T^k`` (the factor ``scale`` multiplied
+    by ``1/T`` once per power), then the harmonic term ``(W/T, scale hc, scale hs)``; the
+    cruise's duration after the first half. Bit ``k`` of ``kept`` is set where duration
+    ``k`` is positive.
+    """
+    lines = ["def numbers(T, scale, inv, cruise):"]
+    durations: list[str] = []
+    values: list[str] = []
+    for half, then_cruise in zip(_SHAPES[name].halves, (cruise, False), strict=True):
+        for length, poly, harmonic in half:
+            durations.append(f"d{len(durations)}")
+            lines += [f"    {durations[-1]} = {length!r} * T", "    f = scale"]
+            for k, c in enumerate(poly):
+                if k:
+                    lines.append("    f *= inv")
+                values.append(f"v{len(values)}")
+                lines.append(f"    {values[-1]} = f * {c!r}")
+            if harmonic is not None:
+                values += [f"{harmonic[0]!r} / T", f"scale * {harmonic[1]!r}",
+                           f"scale * {harmonic[2]!r}"]
+        if then_cruise:
+            durations.append("cruise")
+    kept = " | ".join(f"(({d} > 0.0) << {k})" for k, d in enumerate(durations))
+    lines.append(f"    return {kept}, [{', '.join(durations)}], [{', '.join(values)}]")
+    namespace: dict[str, object] = {}
+    exec("\n".join(lines), namespace)  # built from the shape's numbers only
+    return namespace["numbers"]  # type: ignore[return-value]
 
 
 @functools.lru_cache(maxsize=256)  # one program per structure met, the recent ones kept
@@ -596,17 +662,62 @@ class LawSpec:
     continuity_cruise: int
     title: str
 
+    _from_pool: Callable[[float, Mapping[str, float | None]], Law] = field(
+        init=False, repr=False, compare=False
+    )
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_from_pool", _pool_call(self.name, tuple(self.limits),
+                                                          self.function))
+
     def build(self, distance: float, **limits: float | None) -> Law:
         """Build the law from a pool of limits, passing only those it takes.
 
         ``limits`` may hold more limits than the law uses (a common pool for every
         law); a required limit that is missing raises ``ValueError``.
         """
-        kwargs = {k: limits.get(k) for k in self.limits}
-        if None in kwargs.values():
-            missing = [k for k, v in kwargs.items() if v is None]
-            raise ValueError(f"law {self.name!r} needs the limits {', '.join(missing)}")
-        return self.function(distance, v_max=limits.get("v_max"), **kwargs)
+        return self._from_pool(distance, limits)
+
+
+def _pool_call(
+    name: str, required: tuple[str, ...], function: Callable[..., Law]
+) -> Callable[[float, Mapping[str, float | None]], Law]:
+    """``call(distance, pool)``: ``function`` on the limits it takes from the pool, each
+    of ``required`` given (not ``None``) and ``v_max`` if there, written out as
+    straight-line Python for one row. A generator of this module is called with
+    positional arguments (``_POSITIONAL``), any other by keyword."""
+    positional = _POSITIONAL.get(function)
+    if positional is None:
+
+        def positional(distance: float, *values: float | None) -> Law:
+            *given, v_max = values
+            return function(distance, v_max=v_max, **dict(zip(required, given, strict=True)))
+
+    def missing(pool: Mapping[str, float | None]) -> None:
+        absent = [k for k in required if pool.get(k) is None]
+        raise ValueError(f"law {name!r} needs the limits {', '.join(absent)}")
+
+    names = [f"x{i}" for i in range(len(required))]
+    lines = ["def call(distance, pool):", "    get = pool.get"]
+    lines += [f"    {x} = get(k{i})" for i, x in enumerate(names)]
+    if names:
+        lines += [f"    if {' or '.join(f'{x} is None' for x in names)}:", "        missing(pool)"]
+    lines.append(f"    return positional(distance, {''.join(f'{x}, ' for x in names)}get('v_max'))")
+    namespace: dict[str, object] = {f"k{i}": k for i, k in enumerate(required)}
+    namespace.update(positional=positional, missing=missing)
+    exec("\n".join(lines), namespace)  # built from indices only
+    return namespace["call"]  # type: ignore[return-value]
+
+
+#: The generators of this module with positional arguments, ``(distance, *limits, v_max)``.
+_POSITIONAL: Mapping[Callable[..., Law], Callable[..., Law]] = MappingProxyType({
+    bang_bang_acceleration: _bang_bang_acceleration,
+    jerk_limited: _jerk_limited,
+    snap_limited: _snap_limited,
+    **{generator: functools.partial(_smooth_law, generator.__name__)
+       for generator in (sine_acceleration, sine_squared_acceleration, minimum_jerk,
+                         minimum_snap)},
+})
 
 
 LAWS: dict[str, LawSpec] = {
