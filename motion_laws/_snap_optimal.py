@@ -362,9 +362,14 @@ def _pulses(dist, a_lim, j_lim, s, tau) -> _Pulses:
 
 
 def _scalar_pulses(
-    dist: float, a_lim: float, j_lim: float, s: float, tau: float
+    dist: float, a_lim: float, j_lim: float, s: float, tau: float,
+    near: dict[int, tuple[float, float | None]] | None = None,
 ) -> tuple[float, float, float, float, float]:
-    """:func:`_pulses` of one move given as floats, its roots by :func:`_root`."""
+    """:func:`_pulses` of one move given as floats, its roots by :func:`_root`.
+
+    ``near`` (updated in place) holds, per class 2 and 3, the last two roots found, for
+    a caller solving for nearby ``tau`` (see :func:`_root_near`).
+    """
     kap, sk, pulses_a, d_a = _pulse_bounds(dist, a_lim, j_lim, s, tau, ScalarOps)
     if dist >= d_a:  # class 4: a_max reached
         p_a, q1_a, m_a, q2_a = pulses_a
@@ -375,19 +380,53 @@ def _scalar_pulses(
         p, m = _snap_only(dist, s, unit, sk, ScalarOps)
         return p, 0.0, 0.0, m, 0.0
     if cls == 2:
-        lo, hi = _root(lambda pp: _class2_excess(pp, j_lim, s, dist, tau, kap, ScalarOps),
-                       j_lim * math.sqrt(kap), j_lim)
-        pp = 0.5 * (lo + hi)
+        pp = _root_near(lambda pp: _class2_excess(pp, j_lim, s, dist, tau, kap, ScalarOps),
+                        j_lim * math.sqrt(kap), j_lim, near, 2, _SETTLED * dist)
         return pp, 0.0, 0.0, j_lim, _trough_q2(pp, kap, j_lim, s, ScalarOps)
     # class 3: p = m = j_max, q1 free
-    lo, hi = _root(lambda qq: _class3_excess(qq, j_lim, s, dist, tau, kap),
-                   0.0, float(np.cbrt(dist / (2 * j_lim))))
-    qq = 0.5 * (lo + hi)
+    qq = _root_near(lambda qq: _class3_excess(qq, j_lim, s, dist, tau, kap),
+                    0.0, float(np.cbrt(dist / (2 * j_lim))), near, 3, _SETTLED * dist)
     return j_lim, qq, 0.0, j_lim, qq + (1 - kap) * (j_lim / s)
 
 
+def _root_near(fun, lo: float, hi: float, near: dict[int, tuple[float, float | None]] | None,
+               key: int, settled: float) -> float:
+    """The midpoint of :func:`_root`'s bracket on ``[lo, hi]``, searched first near the
+    last roots ``near[key]`` of a sequence of nearby problems.
+
+    With the last two roots ``x_1, x_2`` known, the root is looked for in ``x_2 +-
+    |x_2 - x_1|`` (at least 8 units in the last place): the two ends' signs show whether
+    it lies inside, and if not, on which side, where :func:`_root` then brackets it on
+    what is left of ``[lo, hi]``. Either way the same root is bracketed to a few units in
+    the last place, in fewer evaluations when the problems converge.
+    """
+    history = near.get(key) if near is not None else None
+    a, b, f_a, f_b = lo, hi, None, None
+    if history is not None and history[1] is not None:
+        last, before = history
+        half = max(abs(last - before), 8 * 2.220446049250313e-16 * abs(last))
+        if lo < last - half and last + half < hi:
+            f_a, f_b = fun(last - half), fun(last + half)
+            if f_a >= 0:  # the root is below the window
+                b, f_b, f_a = last - half, f_a, None
+            elif f_b < 0:  # above it
+                a, f_a, f_b = last + half, f_b, None
+            else:
+                a, b = last - half, last + half
+    x_lo, x_hi = _root(fun, a, b, f_a, f_b, settled)
+    root = 0.5 * (x_lo + x_hi)
+    if near is not None:
+        near[key] = (root, history[0] if history is not None else None)
+    return root
+
+
+#: Where a distance or velocity excess is within this many of its scale's rounding, its
+#: sign is noise: the root finder stops there (:func:`_root`'s ``settled``).
+_SETTLED = 4 * 2.220446049250313e-16
+
+
 def _root(fun, lo: float, hi: float, f_lo: float | None = None,
-          f_hi: float | None = None) -> tuple[float, float]:
+          f_hi: float | None = None, settled: float = 0.0) -> tuple[float, float]:
     """Bracket ``(lo, hi)``, a few units in the last place wide, of the root of increasing
     ``fun`` on Python floats: :func:`_bisect` for one move, in fewer evaluations.
 
@@ -395,7 +434,8 @@ def _root(fun, lo: float, hi: float, f_lo: float | None = None,
     ``2 eps`` of the bracket's magnitude inside it, so that both ends close in; a
     bisection whenever the bracket has not halved in three steps. As in
     :func:`_bisect`, a root beyond an end gives that end. ``f_lo``, ``f_hi`` are the
-    values at the ends where known.
+    values at the ends where known. A step where ``|fun| <= settled`` (the rounding of
+    ``fun`` itself: there its sign is noise) is the root, ``(x, x)``.
     """
     eps = 2.220446049250313e-16
     f_lo = fun(lo) if f_lo is None else f_lo
@@ -419,7 +459,7 @@ def _root(fun, lo: float, hi: float, f_lo: float | None = None,
             x = min(max(x, lo + step), hi - step)
         widths.append(width)
         fx = fun(x)
-        if fx == 0:
+        if abs(fx) <= settled:
             return x, x
         if fx < 0:
             if side < 0:  # the same end again: weigh the other down
@@ -606,11 +646,13 @@ def scalar_phases(
         g_hi = v_lim - _tail_velocity(_scalar_pulses(dist, a_lim, j_lim, s, TAU_MAX), TAU_MAX,
                                       s, ops)
         if g_hi >= 0:
-            def g(tau: float) -> float:
-                return v_lim - _tail_velocity(_scalar_pulses(dist, a_lim, j_lim, s, tau), tau,
-                                              s, ops)
+            near: dict[int, tuple[float, float | None]] = {}  # inner roots of nearby tails
 
-            _, tau = _root(g, 0.0, TAU_MAX, v_lim - (v_u + 0.0), g_hi)
+            def g(tau: float) -> float:
+                return v_lim - _tail_velocity(_scalar_pulses(dist, a_lim, j_lim, s, tau, near),
+                                              tau, s, ops)
+
+            _, tau = _root(g, 0.0, TAU_MAX, v_lim - (v_u + 0.0), g_hi, _SETTLED * v_lim)
             dur_b = _phase_list(*_scalar_pulses(dist, a_lim, j_lim, s, tau), tau, s)
             snaps = [sign * s for sign in _PULSE_SIGNS.tolist()]
             if _scalar_peak_velocity(dur_b, snaps) <= v_lim * tol:

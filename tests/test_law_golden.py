@@ -5,8 +5,13 @@ kilometres, slow to fast limits, with and without a velocity limit, plateaus tie
 and zero distances), every array and number of each law as ``LAWS[name].build``
 returned it at commit 8ae6e54, before the construction was fused. The laws built
 now must be the same to the last bit, the sign of zeros included (their bytes are
-compared). ``python tests/test_law_golden.py`` records the file again: only do so
-when a change of the values is intended and checked against an independent truth.
+compared), but for ``snap_limited``: its roots stop where the excess they solve is
+within the rounding of its own scale (``_snap_optimal._SETTLED``), a few units in the
+last place from where a fixed bracket stopped, so its breaks and durations are held
+to ``1e-14`` of the move time and each coefficient row to ``1e-14`` of its largest
+value (1e-15 measured); everything else about it is compared exactly.
+``python tests/test_law_golden.py`` records the file again: only do so when a change
+of the values is intended and checked against an independent truth.
 """
 
 from __future__ import annotations
@@ -74,6 +79,21 @@ def record() -> None:
     np.savez_compressed(DATA, **arrays)
 
 
+def assert_close_snap_law(law: Law, values: np.ndarray, expected: np.ndarray) -> None:
+    """The recorded snap law within the root finder's band (module doc)."""
+    m = law.breaks.size
+    k = law.coeffs.shape[0]
+    times = slice(0, 2 * m - 1)  # breaks and durations
+    coeffs = slice(2 * m - 1, 2 * m - 1 + k * (m - 1))
+    rest = slice(coeffs.stop, None)  # distance and limits
+    assert values[rest].tobytes() == expected[rest].tobytes()
+    scale = max(law.duration, 1e-300)
+    assert np.all(np.abs(values[times] - expected[times]) <= 1e-14 * scale)
+    now, then = values[coeffs].reshape(k, m - 1), expected[coeffs].reshape(k, m - 1)
+    rows = np.abs(then).max(axis=1, initial=0.0)[:, None]
+    assert np.all(np.abs(now - then) <= 1e-14 * rows)
+
+
 @pytest.fixture(scope="module")
 def recorded():
     with np.load(DATA) as data:
@@ -100,7 +120,10 @@ def test_laws_equal_the_recorded_ones_to_the_last_bit(name, recorded):
         expected = stored[start : start + values.size]
         start += values.size
         assert now == shape, (name, distance, pool)
-        assert values.tobytes() == expected.tobytes(), (name, distance, pool)
+        if name == "snap_limited":
+            assert_close_snap_law(law, values, expected)
+        else:
+            assert values.tobytes() == expected.tobytes(), (name, distance, pool)
         assert math.isclose(law.duration, float(np.sum(law.durations)), rel_tol=1e-12)
     assert start == stored.size
 

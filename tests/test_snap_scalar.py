@@ -28,6 +28,7 @@ from motion_laws._snap_optimal import (
     PHASES,
     _phase_sum,
     _root,
+    _root_near,
     _scalar_peak_velocity,
     plan_snap_limited,
 )
@@ -143,3 +144,55 @@ def test_root_brackets_the_root_to_a_few_ulps():
             assert hi - lo <= 1e-15 * root
     assert _root(lambda x: x + 1.0, 0.0, 1.0) == (0.0, 0.0)  # a root beyond an end
     assert _root(lambda x: x - 5.0, 0.0, 1.0) == (1.0, 1.0)
+
+
+def test_root_stops_where_the_excess_is_rounding():
+    """With ``settled``, the root finder stops at a point where ``|fun| <= settled``, in
+    no more evaluations than without, and still within a few ulps for a clean ``fun``."""
+    rng = np.random.default_rng(13)
+    totals = np.zeros(2)
+    for _ in range(200):
+        root = 10.0 ** rng.uniform(-8, 4)
+        noise = 10.0 ** rng.uniform(-16, -13)
+
+        def fun(x, root=root, noise=noise):
+            # increasing, with a sign that is noise within `noise` of the root
+            return (x - root) / root + noise * np.sin(1e9 * x / root)
+
+        counted = []
+        for settled in (0.0, 2 * noise):
+            calls = [0]
+
+            def counting(x, calls=calls):
+                calls[0] += 1
+                return fun(x)
+
+            lo, hi = _root(counting, 0.0, 3.0 * root, settled=settled)
+            counted.append(calls[0])
+            x = 0.5 * (lo + hi)
+            assert abs(x - root) <= 4 * noise * root + 1e-15 * root
+            if settled and lo == hi:
+                assert abs(fun(x)) <= settled
+        assert counted[1] <= counted[0]
+        totals += counted
+    assert totals[1] < 0.8 * totals[0]  # the noise is not chased down to the last bits
+
+
+def test_root_near_finds_the_same_root_from_any_window():
+    """``_root_near`` brackets the same root as ``_root`` when its window (the last two
+    roots of a sequence) holds the root, lies below it or above it."""
+    for root in (1e-9, 0.3, 4e3):
+        def fun(x, root=root):
+            return (x - root) * (1.0 + ((x - root) / root) ** 2)
+
+        lo, hi = 0.0, 5.0 * root
+        want = 0.5 * sum(_root(fun, lo, hi))
+        for last, before in ((root * (1 + 1e-9), root * (1 - 2e-9)),  # holds it
+                             (root * 0.5, root * 0.49),  # below
+                             (root * 2.0, root * 2.2),  # above
+                             (root, None)):  # one root known: no window
+            near = {2: (last, before)}
+            got = _root_near(fun, lo, hi, near, 2, 0.0)
+            assert abs(got - want) <= 4e-16 * root
+            assert near[2] == (got, last)
+        assert _root_near(fun, lo, hi, None, 2, 0.0) == want
