@@ -402,8 +402,9 @@ def _root_near(fun, lo: float, hi: float, near: dict[int, tuple[float, float | N
     """
     history = near.get(key) if near is not None else None
     a, b, f_a, f_b = lo, hi, None, None
-    if history is not None and history[1] is not None:
-        last, before = history
+    before = history[1] if history is not None else None
+    if history is not None and before is not None:
+        last = history[0]
         half = max(abs(last - before), 8 * 2.220446049250313e-16 * abs(last))
         if lo < last - half and last + half < hi:
             f_a, f_b = fun(last - half), fun(last + half)
