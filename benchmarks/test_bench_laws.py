@@ -37,7 +37,8 @@ import pytest
 import ruckig  # the peer oracle, installed by the test extra
 
 import motion_laws as ml
-from motion_laws import LAWS, plan_jerk_limited
+from motion_laws import LAWS, plan_jerk_limited, plan_snap_limited
+from motion_laws._snap_optimal import _PULSE_SIGNS
 
 POOL = {"a_max": 20.0, "j_max": 242.0, "s_max": 5000.0, "v_max": 100 / 60}
 N_PLAN = 10**5
@@ -151,6 +152,57 @@ def test_build_one_law(benchmark, name):
     law = benchmark(spec.build, 0.2, **POOL)
     assert law.duration > 0
     assert np.median(ratios) <= BUILD_BUDGET_IN_RUCKIG_CALLS[name]
+
+
+def touching_snap_moves(n: int, seed: int) -> list[tuple[float, dict[str, float]]]:
+    """Snap-limited moves whose ``v_max`` is reached without a cruise (a tail solved for):
+    random limits, ``v_max`` between 70 % and 99.9 % of the peak velocity without it."""
+    rng = np.random.default_rng(seed)
+    moves = []
+    while len(moves) < n:
+        d, a, j, s = (float(10.0 ** rng.uniform(lo, hi))
+                      for lo, hi in ((-5, 2), (-1, 4), (0, 5), (1, 7)))
+        peak = ml.snap_limited(d, a_max=a, j_max=j, s_max=s).peaks[1]
+        pool = {"a_max": a, "j_max": j, "s_max": s, "v_max": float(peak * rng.uniform(0.7, 0.999))}
+        plan = plan_snap_limited(d, **pool)
+        if np.array_equal(np.sign(plan.snap), _PULSE_SIGNS):  # pulses, not the cascade
+            moves.append((d, pool))
+    return moves
+
+
+def test_build_snap_limited_over_random_moves(benchmark):
+    """``snap_limited`` over seeded random moves (the eight benchmark moves are
+    favourable): the median within the same 160 calls (50 us, about 125 measured); the
+    moves touching ``v_max`` without a cruise, which solve a tail with a root inside each
+    step, reported and their median held to 600 calls (about 300 measured, ~0.1 ms; they
+    took 12-130 ms before the scalar planner)."""
+    calculate = ruckig_calculate_loop(random_moves(N_RUCKIG_PLAN), N_RUCKIG_PLAN)
+    rng = np.random.default_rng(8)
+    moves = random_moves(60, seed=21)
+    s_max = 10.0 ** rng.uniform(0, 7, 60)
+    groups = {
+        "random": [(float(moves["distance"][i]),
+                    {"a_max": float(moves["a_max"][i]), "j_max": float(moves["j_max"][i]),
+                     "s_max": float(s_max[i]), "v_max": float(moves["v_max"][i])})
+                   for i in range(60)],
+        "touching": touching_snap_moves(12, seed=22),
+    }
+    medians = {}
+    for group, cases in groups.items():
+        ratios = []
+        for d, p in cases:
+            ours, theirs = alternate(lambda d=d, p=p: [ml.snap_limited(d, **p) for _ in range(5)],
+                                     calculate, rounds=3)
+            ratios.append(ours.min() / 5 / (theirs.min() / N_RUCKIG_PLAN))
+        medians[group] = float(np.median(ratios))
+        report(benchmark, f"build snap_limited, {group} moves",
+               median_in_ruckig_calls=medians[group],
+               p90_in_ruckig_calls=float(np.percentile(ratios, 90)),
+               worst_in_ruckig_calls=float(np.max(ratios)))
+    law = benchmark(ml.snap_limited, *groups["touching"][0][:1], **groups["touching"][0][1])
+    assert law.duration > 0
+    assert medians["random"] <= BUILD_BUDGET_IN_RUCKIG_CALLS["snap_limited"]
+    assert medians["touching"] <= 600
 
 
 @pytest.mark.parametrize("name", list(LAWS))
