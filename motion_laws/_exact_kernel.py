@@ -277,6 +277,7 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
     counts = np.zeros(m, dtype=np.int64)
     ay = np.empty((2, _RUN + 2))
     cand = np.empty((2, _RUN + 2))  # grid index and value of each candidate of a run
+    peaks = np.empty((2, _RUN + 3), dtype=np.int64)  # the run's local maxima of |y|
     scratch = np.empty(kk)
     smooth = np.empty((m, 2, kk))
     wave_part = np.zeros((m, 2, 5))
@@ -399,6 +400,11 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                 b = min(count, a + _RUN)
                 lo_j, hi_j = max(a - 1, 0), min(b + 1, count)
                 step = 1.0 + 0.0j  # exp(-lambda delta) of the fast form's grid
+                # the local maxima of |y| on the run, as the grid goes (a point without
+                # a left neighbour is compared with the right one alone)
+                n0, n1 = 0, 0
+                before0, last0 = -np.inf, -np.inf
+                before1, last1 = -np.inf, -np.inf
                 if special[i]:
                     series = taylor[i] and not has_harm
                     for jj in range(lo_j, hi_j):
@@ -423,8 +429,16 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         s0v = eps - acc * removed
                         ay[0, jj - lo_j] = s0v
                         ay[1, jj - lo_j] = eps
-                        best0 = max(best0, abs(s0v))
-                        best1 = max(best1, abs(eps))
+                        v0, v1 = abs(s0v), abs(eps)
+                        best0 = max(best0, v0)
+                        best1 = max(best1, v1)
+                        # the point before is a local maximum of |y| if it is at least
+                        # both its neighbours (recorded without a branch)
+                        peaks[0, n0] = jj - 1
+                        n0 += (last0 >= before0) & (last0 >= v0)
+                        peaks[1, n1] = jj - 1
+                        n1 += (last1 >= before1) & (last1 >= v1)
+                        before0, last0, before1, last1 = last0, v0, last1, v1
                 else:
                     # y = Im(C exp(-lambda u)) / omega_d + S(u), S the smooth part of each
                     # measure; exp(-lambda u_j) and exp(jW u_j): one exponential every
@@ -463,8 +477,19 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         y0, y1 = osc + p0, osc + p1
                         ay[0, jj - lo_j] = y0
                         ay[1, jj - lo_j] = y1
-                        best0 = max(best0, abs(y0))
-                        best1 = max(best1, abs(y1))
+                        v0, v1 = abs(y0), abs(y1)
+                        best0 = max(best0, v0)
+                        best1 = max(best1, v1)
+                        peaks[0, n0] = jj - 1
+                        n0 += (last0 >= before0) & (last0 >= v0)
+                        peaks[1, n1] = jj - 1
+                        n1 += (last1 >= before1) & (last1 >= v1)
+                        before0, last0, before1, last1 = last0, v0, last1, v1
+                if hi_j == count:  # the last point, without a right neighbour
+                    peaks[0, n0] = count - 1
+                    n0 += last0 >= before0
+                    peaks[1, n1] = count - 1
+                    n1 += last1 >= before1
                 # candidates: local maxima within the segment, in the band of the best;
                 # the interpolation's sin and cos of the grid step's phase once a
                 # candidate needs them
@@ -473,15 +498,12 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                 for kind in range(2):
                     bound = band * (best0 if kind == 0 else best1)
                     n_cand, top = 0, -1
-                    for jj in range(a, b):
-                        t = jj - lo_j
-                        mid = abs(ay[kind, t])
+                    for e in range(n0 if kind == 0 else n1):
+                        jj = peaks[kind, e]
+                        if jj < a or jj >= b:  # a neighbour run's point
+                            continue
+                        mid = abs(ay[kind, jj - lo_j])
                         if mid < bound:
-                            continue
-                        left, right = jj > 0, jj < count - 1
-                        if left and mid < abs(ay[kind, t - 1]):
-                            continue
-                        if right and mid < abs(ay[kind, t + 1]):
                             continue
                         cand[0, n_cand] = jj
                         if top < 0 or mid > cand[1, top]:
