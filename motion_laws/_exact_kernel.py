@@ -562,8 +562,8 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                                     sin_phase = step.imag / size
                                     cos_phase = step.real / size - 1.0
                                 have_phase = True
-                            shift = math.atan2(0.5 * (hi_v - lo_v) / sin_phase,
-                                               0.5 * (hi_v + lo_v - 2 * mid) / cos_phase) / phase
+                            shift = _start_angle(0.5 * (hi_v - lo_v) / sin_phase,
+                                                 0.5 * (hi_v + lo_v - 2 * mid) / cos_phase) / phase
                         start = uj + min(max(shift, -1.0), 1.0) * delta
                         value = _polish(i, start, blo, bhi, kind, lam, wd, removed, c, r, kk,
                                         special, taylor, tcoef, nterms, starts, has_harm, w,
@@ -632,6 +632,18 @@ def _bound(lo, hi, hi_end, decay_rate, swing, smooth, wave, i, kind, kk, has_har
     at_centre = abs(base + wave[i, kind, 0] * math.cos(w * uc)
                     + wave[i, kind, 1] * math.sin(w * uc))
     return envelope + min(at_centre + total + d * wave[i, kind, 2], smooth_max + wave_max)
+
+
+@_hot
+def _start_angle(y, x):
+    """``atan2(y, x)`` to about 2.4e-4 of it where ``|y| <= x`` (Pade's [5/4] of
+    ``atan(t)``, ``t = y / x``), exactly elsewhere: the angle only starts the polish,
+    whose Newton steps then converge to the same maximum."""
+    if abs(y) <= x:  # x > 0 (and neither is NaN)
+        t = y / x
+        t2 = t * t
+        return t * (945.0 + t2 * (735.0 + 64.0 * t2)) / (945.0 + t2 * (1050.0 + 225.0 * t2))
+    return math.atan2(y, x)
 
 
 @_hot
