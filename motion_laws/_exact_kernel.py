@@ -131,6 +131,13 @@ def _state_call(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has
 
 
 @_hot
+def _modulus(x, y):
+    """``sqrt(x^2 + y^2)`` without ``hypot``'s care for overflow (where only a bound or
+    a starting point needs it: the moduli here are far from overflow)."""
+    return math.sqrt(x * x + y * y)
+
+
+@_hot
 def _divisor(b):
     """The constants of a complex division by ``b`` (CPython's ``_Py_c_quot``, which
     numba runs): whether it divides by the real part, the ratio of the parts and
@@ -350,12 +357,12 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                     m_rem = removed if kind == 0 else 0.0
                     wave_part[i, kind, 0] = (g1[i].imag + g2[i].imag) / wd - m_rem * ac[i]
                     wave_part[i, kind, 1] = (g1[i].real - g2[i].real) / wd - m_rem * as_[i]
-                    amplitude = math.hypot(wave_part[i, kind, 0], wave_part[i, kind, 1])
+                    amplitude = _modulus(wave_part[i, kind, 0], wave_part[i, kind, 1])
                     wave_part[i, kind, 2] = abs(w[i]) * amplitude
                     wave_part[i, kind, 3] = amplitude
                     wave_part[i, kind, 4] = math.atan2(wave_part[i, kind, 1],
                                                        wave_part[i, kind, 0])
-            swing[i] = abs(c[i]) / wd
+            swing[i] = _modulus(c[i].real, c[i].imag) / wd
             # a bound of |y'''| on the segment: the oscillation's omega^3 swing, the
             # polynomial's terms at u = h and the harmonic's |W|^3 R
             for kind in range(2):
@@ -558,7 +565,7 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                                     sin_phase = math.sin(phase)
                                     cos_phase = math.cos(phase) - 1.0
                                 else:  # the grid's step exp(-lambda delta) has that phase
-                                    size = abs(step)
+                                    size = _modulus(step.real, step.imag)
                                     sin_phase = step.imag / size
                                     cos_phase = step.real / size - 1.0
                                 have_phase = True
