@@ -643,10 +643,10 @@ def _bound(lo, hi, hi_end, decay_rate, swing, smooth, wave, i, kind, kk, has_har
 
 @_hot
 def _start_angle(y, x):
-    """``atan2(y, x)`` to about 2.4e-4 of it where ``|y| <= x`` (Pade's [5/4] of
-    ``atan(t)``, ``t = y / x``), exactly elsewhere: the angle only starts the polish,
-    whose Newton steps then converge to the same maximum."""
-    if abs(y) <= x:  # x > 0 (and neither is NaN)
+    """``atan2(y, x)`` to about 2.4e-4 of it (Pade's [5/4] of ``atan(t)``, ``t = y / x``)
+    where ``|y| <= x < inf``, exactly elsewhere: the angle only starts the polish, whose
+    Newton steps then converge to the same maximum."""
+    if abs(y) <= x < np.inf:  # x > 0, finite (and neither is NaN)
         t = y / x
         t2 = t * t
         return t * (945.0 + t2 * (735.0 + 64.0 * t2)) / (945.0 + t2 * (1050.0 + 225.0 * t2))

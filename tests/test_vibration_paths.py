@@ -299,3 +299,22 @@ def test_the_interpolation_bound_covers_the_bracket():
             s = s[inside]
             assert got <= np.abs(np.polyval(fit, s)).max() + m3 * delta**3 / (9 * np.sqrt(3)) * (
                 1 + 1e-12) + 1e-13 * scale
+
+
+def test_the_polish_start_angle_is_the_arctangent():
+    """``_start_angle``: ``atan2(y, x)`` to 2.4e-4 of it where ``|y| <= x < inf``, atan2
+    itself elsewhere (NaN and infinities included)."""
+    import math
+
+    from motion_laws import _exact_kernel as kernel
+
+    rng = np.random.default_rng(29)
+    for _ in range(1000):
+        x = 10.0 ** rng.uniform(-30, 30)
+        y = x * rng.uniform(-1, 1)
+        want = math.atan2(y, x)
+        assert abs(kernel._start_angle(y, x) - want) <= 2.4e-4 * abs(want)
+    for y, x in ((1.0, 0.5), (-3.0, 1.0), (1.0, -1.0), (0.0, -2.0), (1.0, math.inf),
+                 (math.inf, 1.0), (math.inf, math.inf), (1.0, 0.0)):
+        assert kernel._start_angle(y, x) == math.atan2(y, x)
+    assert math.isnan(kernel._start_angle(math.nan, 1.0))
