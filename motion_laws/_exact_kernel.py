@@ -22,6 +22,14 @@ its three grid values plus ``M3 delta^3 / (9 sqrt 3)``, ``M3`` a bound of ``|y''
 on its segment (``_interpolation_bound``; no transcendental function), then to the
 envelope bound ``_bound``, and once a segment's own bound is reached its remaining
 candidates are passed over together.
+
+The grid loop records the local maxima of ``|y|`` of both measures as it goes (each
+point against its neighbours, without a branch; the same points, in the same order,
+as a scan of the run afterwards would find). The polish starts where the sinusoid
+through the three grid values peaks, ``atan2`` of the interpolation replaced by
+Pade's [5/4] approximant of ``atan`` (within 2.4e-4 of it; the start moves, not the
+maximum the Newton steps converge to), and the moduli that only bound a value or
+start a step are square roots rather than ``hypot`` (no overflow can occur there).
 """
 
 from __future__ import annotations
