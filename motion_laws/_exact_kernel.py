@@ -30,6 +30,21 @@ through the three grid values peaks, ``atan2`` of the interpolation replaced by
 Pade's [5/4] approximant of ``atan`` (within 2.4e-4 of it; the start moves, not the
 maximum the Newton steps converge to), and the moduli that only bound a value or
 start a step are square roots rather than ``hypot`` (no overflow can occur there).
+
+The polish may stop one evaluation early, on the maximum of Newton's quadratic
+model rather than on an iterate. With ``f = sign(y) y`` at the iterate ``u``, Newton's
+model ``m(v) = f + f' (v - u) + f'' (v - u)^2 / 2`` (``f'' < 0``) peaks at the step
+``nxt = u - f' / f''``, ``d = |nxt - u|``, at ``|y| + gain`` (``gain = f'^2 / (2 |f''|)``),
+and Taylor's remainder gives ``|f(v) - m(v)| <= M3 |v - u|^3 / 6`` (``M3`` the segment's
+bound of ``|y'''|`` that ``_interpolation_bound`` uses). So ``f(nxt) >= |y| + gain - M3
+d^3 / 6``, and the local maximum ``u*``, within ``2 d`` of ``u`` while ``|lambda| d`` is
+small, is at most ``|y| + gain + 8 M3 d^3 / 6``: the model's maximum is within ``1.4 M3
+d^3`` of it. The stop is taken on a segment that is not special (where ``M3`` holds)
+when ``gain <= 2^-40 |y|`` (the step is then far below a period) and ``M3 d^3 <= 2^-52
+|y|``, i.e. within ``3.1e-16 |y|``; for ``during_motion`` only where the removed
+acceleration ``|a| / omega^2`` is at most 4 times ``|eps|`` at the iterate, so that
+``|y| <= 5 |eps|`` and the error stays within ``1.6e-15`` of ``peak_error`` even where
+``during_motion`` is the quasi-static deflection of a slow mode, far above it.
 """
 
 from __future__ import annotations
@@ -59,6 +74,11 @@ _RUN = 4096
 #: Grid points between two exponentials (the others are powers of the step).
 _BLOCK = 32
 _EPS = 2.220446049250313e-16
+#: The polish stops with the maximum of Newton's quadratic model once its gain is at
+#: most ``_MODEL_GAIN`` of ``|y|`` and ``M3 d^3`` (``d`` the step) at most ``_MODEL_CUBE``
+#: of ``|y|`` (module docstring).
+_MODEL_GAIN = 2.0**-40
+_MODEL_CUBE = 2.0**-52
 
 
 @_helper
@@ -583,7 +603,7 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         value = _polish(i, start, blo, bhi, kind, lam, wd, removed, c, r, kk,
                                         special, taylor, tcoef, nterms, starts, has_harm, w,
                                         f, g1, g2, poly, ac, as_, h[i], step_tol, gain_tol,
-                                        max_steps)
+                                        max_steps, third[kind, i])
                         if kind == 0:
                             best0 = max(best0, value)
                         else:
@@ -703,13 +723,17 @@ def _series_bound(i, hi, kind, removed, wd, tcoef, nterms, poly, kk):
 @_hot
 def _polish(i, u, lo, hi, kind, lam, wd, removed, c, r, kk, special, taylor, tcoef, nterms,
             starts, has_harm, w, f, g1, g2, poly, ac, as_, hi_end, step_tol, gain_tol,
-            max_steps):
-    """Largest ``|y|`` along safeguarded Newton iterates in ``[lo, hi]`` (``_polish``)."""
+            max_steps, third):
+    """Largest ``|y|`` along safeguarded Newton iterates in ``[lo, hi]`` (``_polish``), or
+    the maximum of the last step's quadratic model where it is as exact (``third``: a
+    bound of ``|y'''|`` on the segment, read unless the segment is special)."""
     lo = min(max(lo, 0.0), hi_end)
     hi = min(max(hi, 0.0), hi_end)
     u = min(max(u, lo), hi)
     tol = step_tol * (hi - lo)
     m_rem = removed if kind == 0 else 0.0
+    # the quadratic model's stop needs the fast form's bound of |y'''| (not special)
+    m3 = np.inf if special[i] else third
     value = 0.0
     for _ in range(max_steps):
         # exp(jWu) once for the state and the acceleration (its real part is cos(Wu))
@@ -737,6 +761,13 @@ def _polish(i, u, lo, hi, kind, lam, wd, removed, c, r, kk, special, taylor, tco
         else:
             nxt = 0.5 * (lo + u)
         gain = 0.5 * abs(dy * (nxt - u))
+        if good and gain <= _MODEL_GAIN * abs(y) and m_rem * abs(a0) <= 4.0 * abs(q.imag) / wd:
+            step = abs(nxt - u)
+            if m3 * (step * step * step) <= _MODEL_CUBE * abs(y):
+                # the maximum of Newton's quadratic model, |y| + gain, is the local
+                # maximum to M3 d^3 / 6 (module docstring)
+                value = max(value, abs(y) + gain)
+                break
         moving = (up != 0) and (abs(nxt - u) > tol) and not (good and gain <= gain_tol * abs(y))
         if not moving:
             break

@@ -318,3 +318,34 @@ def test_the_polish_start_angle_is_the_arctangent():
                  (math.inf, 1.0), (math.inf, math.inf), (1.0, 0.0)):
         assert kernel._start_angle(y, x) == math.atan2(y, x)
     assert math.isnan(kernel._start_angle(math.nan, 1.0))
+
+
+def test_the_polish_model_stop_is_the_maximum():
+    """``_polish`` on ``y = A sin(omega u + phi) + K`` (an undamped mode, a constant
+    acceleration):
+    from starts on either side of a crest, some stopping on the maximum of Newton's
+    quadratic model and some on an iterate, the value is the crest ``A + K`` to a few
+    roundings, and never above it by more."""
+    from motion_laws import _exact_kernel as kernel
+
+    rng = np.random.default_rng(31)
+    eps = np.finfo(float).eps
+    for _ in range(60):
+        omega, amplitude = 10 ** rng.uniform(-2, 4), 10 ** rng.uniform(-6, 1)
+        offset, phase = amplitude * rng.uniform(0, 2), rng.uniform(0, 2 * np.pi)
+        lam = complex(0.0, -omega)
+        c = np.array([amplitude * omega * np.exp(1j * phase)])
+        # the constant acceleration K omega^2 (q' = -lambda q + a): r_0 = a / lambda
+        poly = np.array([[offset * omega**2]])
+        r = poly / lam
+        crest = ((np.pi / 2 - phase) % (2 * np.pi)) / omega + 2 * np.pi / omega
+        truth = amplitude + offset
+        zeros, czeros = np.zeros(1), np.zeros(1, dtype=complex)
+        for e0 in np.concatenate([np.geomspace(1e-5, 0.4, 12), -np.geomspace(1e-5, 0.4, 12)]):
+            start = crest + e0 / omega
+            got = kernel._polish(
+                0, start, crest - 0.5 / omega, crest + 0.5 / omega, 1, lam, omega, 0.0, c, r,
+                1, np.zeros(1, dtype=bool), np.zeros(1, dtype=bool), np.zeros((1, 2), complex),
+                0, czeros, False, zeros, czeros, czeros, czeros, poly, zeros, zeros,
+                10 * np.pi / omega, 1e-10, 2.0**-56, 40, omega**3 * amplitude)
+            assert abs(got - truth) <= 8 * eps * truth, (omega, amplitude, e0, got - truth)
