@@ -57,7 +57,7 @@ SAMPLES = 50
 MODE = FlexibleMode(BENCH.frequency)
 BENCH_LAWS = bench_laws()
 #: Required ratios per path: (one call, graph with both curves, residual-only graph).
-REQUIRED = {"numba": (50.0, 500.0, 1000.0), "numpy": (2.0, 100.0, 1000.0)}
+REQUIRED = {"numba": (50.0, 600.0, 1000.0), "numpy": (2.0, 100.0, 1000.0)}
 
 
 @pytest.fixture(params=EXACT_PATHS)
@@ -130,8 +130,10 @@ def test_baseline_measures_the_same_thing():
 
 @pytest.mark.parametrize("residual_only", [False, True], ids=["both_curves", "residual_only"])
 def test_vibration_graph_speed(benchmark, path, residual_only):
-    """1000 tau x 7 laws: exact path >= 500x (both curves; numpy 100x), >= 1000x
-    (residual only) the ``forced_response`` loop."""
+    """1000 tau x 7 laws: exact path >= 600x (both curves; numpy 100x), >= 1000x
+    (residual only) the ``forced_response`` loop. Measured on two shared cores: about
+    10.5 ms for both curves, 700-730x at its quietest (660-880x under load); the
+    issue's 1000x would take about 7.5 ms."""
     required = REQUIRED[path][2 if residual_only else 1]
     result = benchmark(exact_graph, TAU, residual_only=residual_only)
     assert len(result) == len(BENCH_LAWS)
