@@ -22,6 +22,29 @@ its three grid values plus ``M3 delta^3 / (9 sqrt 3)``, ``M3`` a bound of ``|y''
 on its segment (``_interpolation_bound``; no transcendental function), then to the
 envelope bound ``_bound``, and once a segment's own bound is reached its remaining
 candidates are passed over together.
+
+The grid loop records the local maxima of ``|y|`` of both measures as it goes (each
+point against its neighbours, without a branch; the same points, in the same order,
+as a scan of the run afterwards would find). The polish starts where the sinusoid
+through the three grid values peaks, ``atan2`` of the interpolation replaced by
+Pade's [5/4] approximant of ``atan`` (within 2.4e-4 of it; the start moves, not the
+maximum the Newton steps converge to), and the moduli that only bound a value or
+start a step are square roots rather than ``hypot`` (no overflow can occur there).
+
+The polish may stop one evaluation early, on the maximum of Newton's quadratic
+model rather than on an iterate. With ``f = sign(y) y`` at the iterate ``u``, Newton's
+model ``m(v) = f + f' (v - u) + f'' (v - u)^2 / 2`` (``f'' < 0``) peaks at the step
+``nxt = u - f' / f''``, ``d = |nxt - u|``, at ``|y| + gain`` (``gain = f'^2 / (2 |f''|)``),
+and Taylor's remainder gives ``|f(v) - m(v)| <= M3 |v - u|^3 / 6`` (``M3`` the segment's
+bound of ``|y'''|`` that ``_interpolation_bound`` uses). So ``f(nxt) >= |y| + gain - M3
+d^3 / 6``, and the local maximum ``u*``, within ``2 d`` of ``u`` while ``|lambda| d`` is
+small, is at most ``|y| + gain + 8 M3 d^3 / 6``: the model's maximum is within ``1.4 M3
+d^3`` of it. The stop is taken on a segment that is not special (where ``M3`` holds)
+when ``gain <= 2^-40 |y|`` (the step is then far below a period) and ``M3 d^3 <= 2^-52
+|y|``, i.e. within ``3.1e-16 |y|``; for ``during_motion`` only where the removed
+acceleration ``|a| / omega^2`` is at most 4 times ``|eps|`` at the iterate, so that
+``|y| <= 5 |eps|`` and the error stays within ``1.6e-15`` of ``peak_error`` even where
+``during_motion`` is the quasi-static deflection of a slow mode, far above it.
 """
 
 from __future__ import annotations
@@ -51,6 +74,11 @@ _RUN = 4096
 #: Grid points between two exponentials (the others are powers of the step).
 _BLOCK = 32
 _EPS = 2.220446049250313e-16
+#: The polish stops with the maximum of Newton's quadratic model once its gain is at
+#: most ``_MODEL_GAIN`` of ``|y|`` and ``M3 d^3`` (``d`` the step) at most ``_MODEL_CUBE``
+#: of ``|y|`` (module docstring).
+_MODEL_GAIN = 2.0**-40
+_MODEL_CUBE = 2.0**-52
 
 
 @_helper
@@ -128,6 +156,13 @@ def _state_call(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has
     e = np.exp(1j * (w[i] * u)) if has_harm else 0j
     return _state(i, u, lam, c, r, kk, special, taylor, tcoef, nterms, starts, has_harm, w, f,
                   g1, g2, e)
+
+
+@_hot
+def _modulus(x, y):
+    """``sqrt(x^2 + y^2)`` without ``hypot``'s care for overflow (where only a bound or
+    a starting point needs it: the moduli here are far from overflow)."""
+    return math.sqrt(x * x + y * y)
 
 
 @_hot
@@ -277,6 +312,7 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
     counts = np.zeros(m, dtype=np.int64)
     ay = np.empty((2, _RUN + 2))
     cand = np.empty((2, _RUN + 2))  # grid index and value of each candidate of a run
+    peaks = np.empty((2, _RUN + 3), dtype=np.int64)  # the run's local maxima of |y|
     scratch = np.empty(kk)
     smooth = np.empty((m, 2, kk))
     wave_part = np.zeros((m, 2, 5))
@@ -349,12 +385,12 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                     m_rem = removed if kind == 0 else 0.0
                     wave_part[i, kind, 0] = (g1[i].imag + g2[i].imag) / wd - m_rem * ac[i]
                     wave_part[i, kind, 1] = (g1[i].real - g2[i].real) / wd - m_rem * as_[i]
-                    amplitude = math.hypot(wave_part[i, kind, 0], wave_part[i, kind, 1])
+                    amplitude = _modulus(wave_part[i, kind, 0], wave_part[i, kind, 1])
                     wave_part[i, kind, 2] = abs(w[i]) * amplitude
                     wave_part[i, kind, 3] = amplitude
                     wave_part[i, kind, 4] = math.atan2(wave_part[i, kind, 1],
                                                        wave_part[i, kind, 0])
-            swing[i] = abs(c[i]) / wd
+            swing[i] = _modulus(c[i].real, c[i].imag) / wd
             # a bound of |y'''| on the segment: the oscillation's omega^3 swing, the
             # polynomial's terms at u = h and the harmonic's |W|^3 R
             for kind in range(2):
@@ -399,6 +435,11 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                 b = min(count, a + _RUN)
                 lo_j, hi_j = max(a - 1, 0), min(b + 1, count)
                 step = 1.0 + 0.0j  # exp(-lambda delta) of the fast form's grid
+                # the local maxima of |y| on the run, as the grid goes (a point without
+                # a left neighbour is compared with the right one alone)
+                n0, n1 = 0, 0
+                before0, last0 = -np.inf, -np.inf
+                before1, last1 = -np.inf, -np.inf
                 if special[i]:
                     series = taylor[i] and not has_harm
                     for jj in range(lo_j, hi_j):
@@ -423,8 +464,16 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         s0v = eps - acc * removed
                         ay[0, jj - lo_j] = s0v
                         ay[1, jj - lo_j] = eps
-                        best0 = max(best0, abs(s0v))
-                        best1 = max(best1, abs(eps))
+                        v0, v1 = abs(s0v), abs(eps)
+                        best0 = max(best0, v0)
+                        best1 = max(best1, v1)
+                        # the point before is a local maximum of |y| if it is at least
+                        # both its neighbours (recorded without a branch)
+                        peaks[0, n0] = jj - 1
+                        n0 += (last0 >= before0) & (last0 >= v0)
+                        peaks[1, n1] = jj - 1
+                        n1 += (last1 >= before1) & (last1 >= v1)
+                        before0, last0, before1, last1 = last0, v0, last1, v1
                 else:
                     # y = Im(C exp(-lambda u)) / omega_d + S(u), S the smooth part of each
                     # measure; exp(-lambda u_j) and exp(jW u_j): one exponential every
@@ -463,8 +512,19 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         y0, y1 = osc + p0, osc + p1
                         ay[0, jj - lo_j] = y0
                         ay[1, jj - lo_j] = y1
-                        best0 = max(best0, abs(y0))
-                        best1 = max(best1, abs(y1))
+                        v0, v1 = abs(y0), abs(y1)
+                        best0 = max(best0, v0)
+                        best1 = max(best1, v1)
+                        peaks[0, n0] = jj - 1
+                        n0 += (last0 >= before0) & (last0 >= v0)
+                        peaks[1, n1] = jj - 1
+                        n1 += (last1 >= before1) & (last1 >= v1)
+                        before0, last0, before1, last1 = last0, v0, last1, v1
+                if hi_j == count:  # the last point, without a right neighbour
+                    peaks[0, n0] = count - 1
+                    n0 += last0 >= before0
+                    peaks[1, n1] = count - 1
+                    n1 += last1 >= before1
                 # candidates: local maxima within the segment, in the band of the best;
                 # the interpolation's sin and cos of the grid step's phase once a
                 # candidate needs them
@@ -473,15 +533,12 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                 for kind in range(2):
                     bound = band * (best0 if kind == 0 else best1)
                     n_cand, top = 0, -1
-                    for jj in range(a, b):
-                        t = jj - lo_j
-                        mid = abs(ay[kind, t])
+                    for e in range(n0 if kind == 0 else n1):
+                        jj = peaks[kind, e]
+                        if jj < a or jj >= b:  # a neighbour run's point
+                            continue
+                        mid = abs(ay[kind, jj - lo_j])
                         if mid < bound:
-                            continue
-                        left, right = jj > 0, jj < count - 1
-                        if left and mid < abs(ay[kind, t - 1]):
-                            continue
-                        if right and mid < abs(ay[kind, t + 1]):
                             continue
                         cand[0, n_cand] = jj
                         if top < 0 or mid > cand[1, top]:
@@ -536,17 +593,17 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                                     sin_phase = math.sin(phase)
                                     cos_phase = math.cos(phase) - 1.0
                                 else:  # the grid's step exp(-lambda delta) has that phase
-                                    size = abs(step)
+                                    size = _modulus(step.real, step.imag)
                                     sin_phase = step.imag / size
                                     cos_phase = step.real / size - 1.0
                                 have_phase = True
-                            shift = math.atan2(0.5 * (hi_v - lo_v) / sin_phase,
-                                               0.5 * (hi_v + lo_v - 2 * mid) / cos_phase) / phase
+                            shift = _start_angle(0.5 * (hi_v - lo_v) / sin_phase,
+                                                 0.5 * (hi_v + lo_v - 2 * mid) / cos_phase) / phase
                         start = uj + min(max(shift, -1.0), 1.0) * delta
                         value = _polish(i, start, blo, bhi, kind, lam, wd, removed, c, r, kk,
                                         special, taylor, tcoef, nterms, starts, has_harm, w,
                                         f, g1, g2, poly, ac, as_, h[i], step_tol, gain_tol,
-                                        max_steps)
+                                        max_steps, third[kind, i])
                         if kind == 0:
                             best0 = max(best0, value)
                         else:
@@ -613,6 +670,18 @@ def _bound(lo, hi, hi_end, decay_rate, swing, smooth, wave, i, kind, kk, has_har
 
 
 @_hot
+def _start_angle(y, x):
+    """``atan2(y, x)`` to about 2.4e-4 of it (Pade's [5/4] of ``atan(t)``, ``t = y / x``)
+    where ``|y| <= x < inf``, exactly elsewhere: the angle only starts the polish, whose
+    Newton steps then converge to the same maximum."""
+    if abs(y) <= x < np.inf:  # x > 0, finite (and neither is NaN)
+        t = y / x
+        t2 = t * t
+        return t * (945.0 + t2 * (735.0 + 64.0 * t2)) / (945.0 + t2 * (1050.0 + 225.0 * t2))
+    return math.atan2(y, x)
+
+
+@_hot
 def _interpolation_bound(y_a, y_b, y_c, s_lo, s_hi, offset, third_delta3, slack):
     """An upper bound of ``|y|`` on a bracket from three signed grid values.
 
@@ -654,13 +723,17 @@ def _series_bound(i, hi, kind, removed, wd, tcoef, nterms, poly, kk):
 @_hot
 def _polish(i, u, lo, hi, kind, lam, wd, removed, c, r, kk, special, taylor, tcoef, nterms,
             starts, has_harm, w, f, g1, g2, poly, ac, as_, hi_end, step_tol, gain_tol,
-            max_steps):
-    """Largest ``|y|`` along safeguarded Newton iterates in ``[lo, hi]`` (``_polish``)."""
+            max_steps, third):
+    """Largest ``|y|`` along safeguarded Newton iterates in ``[lo, hi]`` (``_polish``), or
+    the maximum of the last step's quadratic model where it is as exact (``third``: a
+    bound of ``|y'''|`` on the segment, read unless the segment is special)."""
     lo = min(max(lo, 0.0), hi_end)
     hi = min(max(hi, 0.0), hi_end)
     u = min(max(u, lo), hi)
     tol = step_tol * (hi - lo)
     m_rem = removed if kind == 0 else 0.0
+    # the quadratic model's stop needs the fast form's bound of |y'''| (not special)
+    m3 = np.inf if special[i] else third
     value = 0.0
     for _ in range(max_steps):
         # exp(jWu) once for the state and the acceleration (its real part is cos(Wu))
@@ -688,6 +761,13 @@ def _polish(i, u, lo, hi, kind, lam, wd, removed, c, r, kk, special, taylor, tco
         else:
             nxt = 0.5 * (lo + u)
         gain = 0.5 * abs(dy * (nxt - u))
+        if good and gain <= _MODEL_GAIN * abs(y) and m_rem * abs(a0) <= 4.0 * abs(q.imag) / wd:
+            step = abs(nxt - u)
+            if m3 * (step * step * step) <= _MODEL_CUBE * abs(y):
+                # the maximum of Newton's quadratic model, |y| + gain, is the local
+                # maximum to M3 d^3 / 6 (module docstring)
+                value = max(value, abs(y) + gain)
+                break
         moving = (up != 0) and (abs(nxt - u) > tol) and not (good and gain <= gain_tol * abs(y))
         if not moving:
             break

@@ -299,3 +299,53 @@ def test_the_interpolation_bound_covers_the_bracket():
             s = s[inside]
             assert got <= np.abs(np.polyval(fit, s)).max() + m3 * delta**3 / (9 * np.sqrt(3)) * (
                 1 + 1e-12) + 1e-13 * scale
+
+
+def test_the_polish_start_angle_is_the_arctangent():
+    """``_start_angle``: ``atan2(y, x)`` to 2.4e-4 of it where ``|y| <= x < inf``, atan2
+    itself elsewhere (NaN and infinities included)."""
+    import math
+
+    from motion_laws import _exact_kernel as kernel
+
+    rng = np.random.default_rng(29)
+    for _ in range(1000):
+        x = 10.0 ** rng.uniform(-30, 30)
+        y = x * rng.uniform(-1, 1)
+        want = math.atan2(y, x)
+        assert abs(kernel._start_angle(y, x) - want) <= 2.4e-4 * abs(want)
+    for y, x in ((1.0, 0.5), (-3.0, 1.0), (1.0, -1.0), (0.0, -2.0), (1.0, math.inf),
+                 (math.inf, 1.0), (math.inf, math.inf), (1.0, 0.0)):
+        assert kernel._start_angle(y, x) == math.atan2(y, x)
+    assert math.isnan(kernel._start_angle(math.nan, 1.0))
+
+
+def test_the_polish_model_stop_is_the_maximum():
+    """``_polish`` on ``y = A sin(omega u + phi) + K`` (an undamped mode, a constant
+    acceleration):
+    from starts on either side of a crest, some stopping on the maximum of Newton's
+    quadratic model and some on an iterate, the value is the crest ``A + K`` to a few
+    roundings, and never above it by more."""
+    from motion_laws import _exact_kernel as kernel
+
+    rng = np.random.default_rng(31)
+    eps = np.finfo(float).eps
+    for _ in range(60):
+        omega, amplitude = 10 ** rng.uniform(-2, 4), 10 ** rng.uniform(-6, 1)
+        offset, phase = amplitude * rng.uniform(0, 2), rng.uniform(0, 2 * np.pi)
+        lam = complex(0.0, -omega)
+        c = np.array([amplitude * omega * np.exp(1j * phase)])
+        # the constant acceleration K omega^2 (q' = -lambda q + a): r_0 = a / lambda
+        poly = np.array([[offset * omega**2]])
+        r = poly / lam
+        crest = ((np.pi / 2 - phase) % (2 * np.pi)) / omega + 2 * np.pi / omega
+        truth = amplitude + offset
+        zeros, czeros = np.zeros(1), np.zeros(1, dtype=complex)
+        for e0 in np.concatenate([np.geomspace(1e-5, 0.4, 12), -np.geomspace(1e-5, 0.4, 12)]):
+            start = crest + e0 / omega
+            got = kernel._polish(
+                0, start, crest - 0.5 / omega, crest + 0.5 / omega, 1, lam, omega, 0.0, c, r,
+                1, np.zeros(1, dtype=bool), np.zeros(1, dtype=bool), np.zeros((1, 2), complex),
+                0, czeros, False, zeros, czeros, czeros, czeros, poly, zeros, zeros,
+                10 * np.pi / omega, 1e-10, 2.0**-56, 40, omega**3 * amplitude)
+            assert abs(got - truth) <= 8 * eps * truth, (omega, amplitude, e0, got - truth)
