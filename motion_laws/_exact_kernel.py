@@ -461,19 +461,9 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                             acc = acc * u + poly[i, j]
                         if has_harm:
                             acc = acc + (ac[i] * math.cos(w[i] * u) + as_[i] * math.sin(w[i] * u))
-                        s0v = eps - acc * removed
-                        ay[0, jj - lo_j] = s0v
-                        ay[1, jj - lo_j] = eps
-                        v0, v1 = abs(s0v), abs(eps)
-                        best0 = max(best0, v0)
-                        best1 = max(best1, v1)
-                        # the point before is a local maximum of |y| if it is at least
-                        # both its neighbours (recorded without a branch)
-                        peaks[0, n0] = jj - 1
-                        n0 += (last0 >= before0) & (last0 >= v0)
-                        peaks[1, n1] = jj - 1
-                        n1 += (last1 >= before1) & (last1 >= v1)
-                        before0, last0, before1, last1 = last0, v0, last1, v1
+                        (n0, n1, before0, last0, before1, last1, best0, best1) = _grid_point(
+                            ay, peaks, jj - lo_j, jj, eps - acc * removed, eps, n0, n1,
+                            before0, last0, before1, last1, best0, best1)
                 else:
                     # y = Im(C exp(-lambda u)) / omega_d + S(u), S the smooth part of each
                     # measure; exp(-lambda u_j) and exp(jW u_j): one exponential every
@@ -509,17 +499,9 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         if has_harm:
                             p0 = p0 + (cos0 * wave.real + sin0 * wave.imag)
                             p1 = p1 + (cos1 * wave.real + sin1 * wave.imag)
-                        y0, y1 = osc + p0, osc + p1
-                        ay[0, jj - lo_j] = y0
-                        ay[1, jj - lo_j] = y1
-                        v0, v1 = abs(y0), abs(y1)
-                        best0 = max(best0, v0)
-                        best1 = max(best1, v1)
-                        peaks[0, n0] = jj - 1
-                        n0 += (last0 >= before0) & (last0 >= v0)
-                        peaks[1, n1] = jj - 1
-                        n1 += (last1 >= before1) & (last1 >= v1)
-                        before0, last0, before1, last1 = last0, v0, last1, v1
+                        (n0, n1, before0, last0, before1, last1, best0, best1) = _grid_point(
+                            ay, peaks, jj - lo_j, jj, osc + p0, osc + p1, n0, n1,
+                            before0, last0, before1, last1, best0, best1)
                 if hi_j == count:  # the last point, without a right neighbour
                     peaks[0, n0] = count - 1
                     n0 += last0 >= before0
@@ -679,6 +661,26 @@ def _start_angle(y, x):
         t2 = t * t
         return t * (945.0 + t2 * (735.0 + 64.0 * t2)) / (945.0 + t2 * (1050.0 + 225.0 * t2))
     return math.atan2(y, x)
+
+
+@_hot
+def _grid_point(ay, peaks, t, jj, y0, y1, n0, n1, before0, last0, before1, last1, best0,
+                best1):
+    """Store the signed values ``y0, y1`` of grid point ``jj`` (slot ``t`` of the run),
+    raise the running maxima, and record the point before as a local maximum of a
+    measure's ``|y|`` if it is at least both its neighbours (without a branch).
+
+    Returns the counts of recorded maxima, the two last ``|y|`` of each measure and the
+    running maxima, in the order of the arguments.
+    """
+    ay[0, t] = y0
+    ay[1, t] = y1
+    v0, v1 = abs(y0), abs(y1)
+    peaks[0, n0] = jj - 1
+    n0 += (last0 >= before0) & (last0 >= v0)
+    peaks[1, n1] = jj - 1
+    n1 += (last1 >= before1) & (last1 >= v1)
+    return n0, n1, last0, v0, last1, v1, max(best0, v0), max(best1, v1)
 
 
 @_hot
