@@ -532,8 +532,8 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                     for e in range(-1, n_cand):
                         if e == top or (e < 0 and top < 0):
                             continue
-                        if e >= 0 and reach[kind, i] <= (best0 if kind == 0 else best1) * (
-                                1.0 + prune):
+                        best = best0 if kind == 0 else best1
+                        if e >= 0 and reach[kind, i] <= best * (1.0 + prune):
                             break  # the segment's bound: none of the rest can raise it
                         ce = top if e < 0 else e
                         jj = int(cand[0, ce])
@@ -542,7 +542,6 @@ def exact_path(h, coeffs, harmonic, has_harm, distance, breaks, omega, zeta, rad
                         uj = jj * delta
                         blo = uj - delta if left else uj
                         bhi = uj + delta if right else uj
-                        best = best0 if kind == 0 else best1
                         # three signed grid values about the candidate (held in this run)
                         first = t - 1 if left and right else (t if right else t - 2)
                         limit = np.inf
