@@ -55,6 +55,7 @@ to about 1.5e-4: the bound of this corner (the 4.5e-5 stated before came from a
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -76,6 +77,8 @@ PHASES = 15
 _ZERO = 1e-9
 #: Largest tail of the touching moves; their peak velocity decreases with the tail up to it.
 TAU_MAX = 1.75
+#: The spacing of floats at 1.
+_EPS = sys.float_info.epsilon
 
 
 @dataclass(frozen=True)
@@ -405,7 +408,7 @@ def _root_near(fun, lo: float, hi: float, near: dict[int, tuple[float, float | N
     before = history[1] if history is not None else None
     if history is not None and before is not None:
         last = history[0]
-        half = max(abs(last - before), 8 * 2.220446049250313e-16 * abs(last))
+        half = max(abs(last - before), 8 * _EPS * abs(last))
         if lo < last - half and last + half < hi:
             f_a, f_b = fun(last - half), fun(last + half)
             if f_a >= 0:  # the root is below the window
@@ -423,7 +426,7 @@ def _root_near(fun, lo: float, hi: float, near: dict[int, tuple[float, float | N
 
 #: Where a distance or velocity excess is within this many of its scale's rounding, its
 #: sign is noise: the root finder stops there (:func:`_root`'s ``settled``).
-_SETTLED = 4 * 2.220446049250313e-16
+_SETTLED = 4 * _EPS
 
 
 def _root(fun, lo: float, hi: float, f_lo: float | None = None,
@@ -438,7 +441,6 @@ def _root(fun, lo: float, hi: float, f_lo: float | None = None,
     values at the ends where known. A step where ``|fun| <= settled`` (the rounding of
     ``fun`` itself: there its sign is noise) is the root, ``(x, x)``.
     """
-    eps = 2.220446049250313e-16
     f_lo = fun(lo) if f_lo is None else f_lo
     if f_lo >= 0:
         return lo, lo
@@ -449,7 +451,7 @@ def _root(fun, lo: float, hi: float, f_lo: float | None = None,
     widths = [math.inf] * 3  # the widths of the last three steps
     for _ in range(200):
         width = hi - lo
-        step = 2.0 * eps * max(abs(lo), abs(hi), 1e-300)
+        step = 2.0 * _EPS * max(abs(lo), abs(hi), 1e-300)
         if width <= 2.0 * step:
             break
         if width > 0.5 * widths[-3]:
